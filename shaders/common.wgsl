@@ -1,0 +1,116 @@
+// Shared declarations and functions, prepended to every kernel file by the host.
+// Rust twins: src/state.rs (structs) and src/kernel.rs (functions).
+
+const WG: u32 = 64u;
+const WALL_FREE_SLIP: u32 = 3u;
+const WALL_NO_SLIP: u32 = 4u;
+
+struct Particle {
+    pos: vec2<f32>,
+    vel: vec2<f32>,
+    rho: f32,
+    p: f32,
+    mass: f32,
+    phase: u32,
+}
+
+struct Rate {
+    acc: vec2<f32>,
+    drho: f32,
+    _pad: f32,
+}
+
+struct MaterialParams {
+    rho0: f32,
+    c0: f32,
+    stiffness: f32,
+    alpha: f32,
+    delta: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
+}
+
+struct Params {
+    grid_origin: vec2<f32>,
+    cell_size: f32,
+    inv_cell_size: f32,
+    grid_dim: vec2<u32>,
+    n_particles: u32,
+    n_cells: u32,
+    gravity: vec2<f32>,
+    h: f32,
+    kernel_norm: f32,
+    cfl: f32,
+    filter_interval: u32,
+    n_partials: u32,
+    _pad: u32,
+    materials: array<MaterialParams, 3>,
+}
+
+struct Control {
+    elapsed: f32,
+    dt: f32,
+    target_time: f32,
+    step: u32,
+}
+
+fn is_wall(phase: u32) -> bool {
+    return phase >= WALL_FREE_SLIP;
+}
+
+// Linear invocation index of a (possibly 2D) dispatch of WG-wide workgroups.
+fn flat_index(gid: vec3<u32>, nwg: vec3<u32>) -> u32 {
+    return gid.x + gid.y * nwg.x * WG;
+}
+
+// Cubic B-spline of the paper's Eq. (3), 2D, support 2h.
+fn kernel_w(r: f32, h: f32, norm: f32) -> f32 {
+    let s = r / h;
+    if (s < 1.0) {
+        return norm * (1.0 - 1.5 * s * s + 0.75 * s * s * s);
+    }
+    if (s < 2.0) {
+        let t = 2.0 - s;
+        return norm * 0.25 * t * t * t;
+    }
+    return 0.0;
+}
+
+// dW/dr of the cubic B-spline.
+fn kernel_dw(r: f32, h: f32, norm: f32) -> f32 {
+    let s = r / h;
+    if (s < 1.0) {
+        return norm / h * (-3.0 * s + 2.25 * s * s);
+    }
+    if (s < 2.0) {
+        let t = 2.0 - s;
+        return norm / h * (-0.75 * t * t);
+    }
+    return 0.0;
+}
+
+// Tait equation of state, gamma = 7 (powers by multiplication, identical on CPU).
+fn eos_pressure(rho: f32, m: MaterialParams) -> f32 {
+    let x = rho / m.rho0;
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    return m.stiffness * (x4 * x2 * x - 1.0);
+}
+
+// Inverse of the Tait equation: density giving pressure p.
+fn eos_density(p: f32, m: MaterialParams) -> f32 {
+    return m.rho0 * pow(max(p / m.stiffness + 1.0, 1e-6), 1.0 / 7.0);
+}
+
+// Cell coordinates of a position, clamped to the grid.
+fn cell_coords(pos: vec2<f32>) -> vec2<i32> {
+    let f = (pos - params.grid_origin) * params.inv_cell_size;
+    let hi = vec2<f32>(params.grid_dim) - vec2<f32>(1.0);
+    let c = clamp(floor(f), vec2<f32>(0.0), hi);
+    return vec2<i32>(c);
+}
+
+fn cell_id(c: vec2<i32>) -> u32 {
+    return u32(c.y) * params.grid_dim.x + u32(c.x);
+}

@@ -1,0 +1,147 @@
+// Density: the continuity rate (with hydrostatically corrected delta-SPH diffusion, so a tank at
+// rest does not drift), evaluated with the kicked velocities v(n+1/2) so density and velocity
+// advance symplectically; and the paper's Eq. (5), a per-material Shepard-normalised summation
+// applied every `filter_interval` steps, which `commit_density` writes back with its pressure.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> control: Control;
+@group(0) @binding(2) var<storage, read_write> particles: array<Particle>;
+@group(0) @binding(4) var<storage, read> cell_count: array<u32>;
+@group(0) @binding(6) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(7) var<storage, read> sorted: array<u32>;
+@group(0) @binding(8) var<storage, read_write> rates: array<Rate>;
+@group(0) @binding(9) var<storage, read_write> rho_scratch: array<f32>;
+
+@compute @workgroup_size(64)
+fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = flat_index(gid, nwg);
+    if (i >= params.n_particles || control.dt == 0.0) {
+        return;
+    }
+    let pi = particles[i];
+    if (is_wall(pi.phase)) {
+        return;
+    }
+    let mat = params.materials[pi.phase];
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    let eps = 0.01 * h * h;
+    let delta_coef = 2.0 * mat.delta * h * mat.c0;
+    let hydro_coef = mat.rho0 / (mat.c0 * mat.c0);
+    var drho = 0.0;
+    let c = cell_coords(pi.pos);
+    let dim = vec2<i32>(params.grid_dim);
+    for (var dy = -1; dy <= 1; dy++) {
+        let cy = c.y + dy;
+        if (cy < 0 || cy >= dim.y) {
+            continue;
+        }
+        for (var dx = -1; dx <= 1; dx++) {
+            let cx = c.x + dx;
+            if (cx < 0 || cx >= dim.x) {
+                continue;
+            }
+            let cell = cell_id(vec2<i32>(cx, cy));
+            let start = cell_start[cell];
+            let end = start + cell_count[cell];
+            for (var k = start; k < end; k++) {
+                let j = sorted[k];
+                if (j == i) {
+                    continue;
+                }
+                let pj = particles[j];
+                let wall_j = is_wall(pj.phase);
+                if (!wall_j && pj.phase != pi.phase) {
+                    continue;
+                }
+                let r = pi.pos - pj.pos;
+                let r2 = dot(r, r);
+                if (r2 >= support2 || r2 == 0.0) {
+                    continue;
+                }
+                let rr = sqrt(r2);
+                let grad = r * (kernel_dw(rr, h, params.kernel_norm) / rr);
+                let vol_j = pj.mass / pj.rho;
+                // Walls are at rest.
+                var vj = pj.vel;
+                if (wall_j) {
+                    vj = vec2<f32>(0.0);
+                }
+                drho += pi.rho * vol_j * dot(pi.vel - vj, grad);
+                if (!wall_j && mat.delta > 0.0) {
+                    let psi = (pj.rho - pi.rho) + hydro_coef * dot(params.gravity, r);
+                    drho += delta_coef * psi * (-dot(r, grad)) / (r2 + eps) * vol_j;
+                }
+            }
+        }
+    }
+    rates[i].drho = drho;
+}
+
+fn filter_due() -> bool {
+    return params.filter_interval > 0u && control.step % params.filter_interval == 0u
+        && control.elapsed < control.target_time;
+}
+
+@compute @workgroup_size(64)
+fn normalize_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = flat_index(gid, nwg);
+    if (i >= params.n_particles || !filter_due()) {
+        return;
+    }
+    let pi = particles[i];
+    if (is_wall(pi.phase)) {
+        return;
+    }
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    var num = 0.0;
+    var den = 0.0;
+    let c = cell_coords(pi.pos);
+    let dim = vec2<i32>(params.grid_dim);
+    for (var dy = -1; dy <= 1; dy++) {
+        let cy = c.y + dy;
+        if (cy < 0 || cy >= dim.y) {
+            continue;
+        }
+        for (var dx = -1; dx <= 1; dx++) {
+            let cx = c.x + dx;
+            if (cx < 0 || cx >= dim.x) {
+                continue;
+            }
+            let cell = cell_id(vec2<i32>(cx, cy));
+            let start = cell_start[cell];
+            let end = start + cell_count[cell];
+            for (var k = start; k < end; k++) {
+                let pj = particles[sorted[k]];
+                if (pj.phase != pi.phase) {
+                    continue;
+                }
+                let r = pi.pos - pj.pos;
+                let r2 = dot(r, r);
+                if (r2 >= support2) {
+                    continue;
+                }
+                let w = kernel_w(sqrt(r2), h, params.kernel_norm);
+                num += pj.mass * w;
+                den += pj.mass / pj.rho * w;
+            }
+        }
+    }
+    rho_scratch[i] = num / den;
+}
+
+@compute @workgroup_size(64)
+fn commit_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = flat_index(gid, nwg);
+    if (i >= params.n_particles || !filter_due()) {
+        return;
+    }
+    let phase = particles[i].phase;
+    if (is_wall(phase)) {
+        return;
+    }
+    let rho = rho_scratch[i];
+    particles[i].rho = rho;
+    particles[i].p = eos_pressure(rho, params.materials[phase]);
+}

@@ -1,0 +1,38 @@
+// Leap-frog (kick-drift) with the step the GPU chose: `kick` sets v(n+1/2) = v(n-1/2) + a dt
+// before the continuity pass; `drift` then moves x += v(n+1/2) dt, rho += drho dt and updates
+// the pressure from the equation of state. Walls do not move.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> control: Control;
+@group(0) @binding(2) var<storage, read_write> particles: array<Particle>;
+@group(0) @binding(8) var<storage, read> rates: array<Rate>;
+
+@compute @workgroup_size(64)
+fn kick(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = flat_index(gid, nwg);
+    let dt = control.dt;
+    if (i >= params.n_particles || dt == 0.0) {
+        return;
+    }
+    if (is_wall(particles[i].phase)) {
+        return;
+    }
+    particles[i].vel = particles[i].vel + rates[i].acc * dt;
+}
+
+@compute @workgroup_size(64)
+fn drift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = flat_index(gid, nwg);
+    let dt = control.dt;
+    if (i >= params.n_particles || dt == 0.0) {
+        return;
+    }
+    var p = particles[i];
+    if (is_wall(p.phase)) {
+        return;
+    }
+    p.pos = p.pos + p.vel * dt;
+    p.rho = p.rho + rates[i].drho * dt;
+    p.p = eos_pressure(p.rho, params.materials[p.phase]);
+    particles[i] = p;
+}

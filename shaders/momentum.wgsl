@@ -1,0 +1,75 @@
+// Momentum (the paper's Eq. 6) with Monaghan's artificial viscosity. Water: sigma = -p I.
+// Walls contribute their extrapolated pressure; free-slip walls take no viscous share.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> control: Control;
+@group(0) @binding(2) var<storage, read> particles: array<Particle>;
+@group(0) @binding(4) var<storage, read> cell_count: array<u32>;
+@group(0) @binding(6) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(7) var<storage, read> sorted: array<u32>;
+@group(0) @binding(8) var<storage, read_write> rates: array<Rate>;
+
+@compute @workgroup_size(64)
+fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = flat_index(gid, nwg);
+    if (i >= params.n_particles || control.elapsed >= control.target_time) {
+        return;
+    }
+    let pi = particles[i];
+    if (is_wall(pi.phase)) {
+        return;
+    }
+    let mat = params.materials[pi.phase];
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    let eps = 0.01 * h * h;
+    let g = params.gravity;
+    let p_over_rho2_i = pi.p / (pi.rho * pi.rho);
+    var acc = vec2<f32>(0.0);
+    let c = cell_coords(pi.pos);
+    let dim = vec2<i32>(params.grid_dim);
+    for (var dy = -1; dy <= 1; dy++) {
+        let cy = c.y + dy;
+        if (cy < 0 || cy >= dim.y) {
+            continue;
+        }
+        for (var dx = -1; dx <= 1; dx++) {
+            let cx = c.x + dx;
+            if (cx < 0 || cx >= dim.x) {
+                continue;
+            }
+            let cell = cell_id(vec2<i32>(cx, cy));
+            let start = cell_start[cell];
+            let end = start + cell_count[cell];
+            for (var k = start; k < end; k++) {
+                let j = sorted[k];
+                if (j == i) {
+                    continue;
+                }
+                let pj = particles[j];
+                if (!is_wall(pj.phase) && pj.phase != pi.phase) {
+                    continue;
+                }
+                let r = pi.pos - pj.pos;
+                let r2 = dot(r, r);
+                if (r2 >= support2 || r2 == 0.0) {
+                    continue;
+                }
+                let rr = sqrt(r2);
+                let grad = r * (kernel_dw(rr, h, params.kernel_norm) / rr);
+                // Artificial viscosity (no-slip walls carry the mirrored velocity).
+                var visc = 0.0;
+                if (pj.phase != WALL_FREE_SLIP) {
+                    let vr = dot(pi.vel - pj.vel, r);
+                    if (vr < 0.0) {
+                        let mu = h * vr / (r2 + eps);
+                        visc = -mat.alpha * mat.c0 * mu / (0.5 * (pi.rho + pj.rho));
+                    }
+                }
+                let p_over_rho2_j = pj.p / (pj.rho * pj.rho);
+                acc -= pj.mass * (p_over_rho2_i + p_over_rho2_j + visc) * grad;
+            }
+        }
+    }
+    rates[i].acc = acc + g;
+}

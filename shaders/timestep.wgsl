@@ -1,0 +1,87 @@
+// Time step on the GPU: each workgroup reduces the CFL and force limits of its particles to one
+// partial; one workgroup then reduces the partials, clamps the step to the host chunk's target
+// time and advances the clock. Nothing is read back.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read_write> control: Control;
+@group(0) @binding(2) var<storage, read> particles: array<Particle>;
+@group(0) @binding(8) var<storage, read> rates: array<Rate>;
+@group(0) @binding(10) var<storage, read_write> dt_partials: array<f32>;
+
+const BIG: f32 = 1e30;
+
+var<workgroup> mins: array<f32, 64>;
+
+fn particle_dt(i: u32) -> f32 {
+    let pi = particles[i];
+    if (is_wall(pi.phase)) {
+        return BIG;
+    }
+    let h = params.h;
+    let c0 = params.materials[pi.phase].c0;
+    var dt = params.cfl * h / (c0 + length(pi.vel));
+    let a = length(rates[i].acc);
+    if (a > 0.0) {
+        dt = min(dt, 0.25 * sqrt(h / a));
+    }
+    return dt;
+}
+
+fn reduce_min(lid: u32) {
+    for (var off = 32u; off > 0u; off = off / 2u) {
+        workgroupBarrier();
+        if (lid < off) {
+            mins[lid] = min(mins[lid], mins[lid + off]);
+        }
+    }
+    workgroupBarrier();
+}
+
+@compute @workgroup_size(64)
+fn dt_partial(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+) {
+    let i = flat_index(gid, nwg);
+    var dt = BIG;
+    if (i < params.n_particles) {
+        dt = particle_dt(i);
+    }
+    mins[lid] = dt;
+    reduce_min(lid);
+    if (lid == 0u) {
+        dt_partials[wid.x + wid.y * nwg.x] = mins[0];
+    }
+}
+
+@compute @workgroup_size(64)
+fn dt_final(@builtin(local_invocation_index) lid: u32) {
+    var dt = BIG;
+    for (var k = lid; k < params.n_partials; k += 64u) {
+        dt = min(dt, dt_partials[k]);
+    }
+    mins[lid] = dt;
+    reduce_min(lid);
+    if (lid == 0u) {
+        var step_dt = mins[0];
+        if (step_dt >= BIG) {
+            step_dt = params.cfl * params.h / params.materials[0].c0;
+        }
+        if (control.elapsed >= control.target_time) {
+            step_dt = 0.0;
+        } else {
+            let remaining = control.target_time - control.elapsed;
+            // `!(dt < remaining)` also catches a NaN step: the chunk ends and the host's checks see it.
+            if (!(step_dt < remaining)) {
+                step_dt = remaining;
+                control.elapsed = control.target_time;
+            } else {
+                control.elapsed = control.elapsed + step_dt;
+            }
+            control.step = control.step + 1u;
+        }
+        control.dt = step_dt;
+    }
+}

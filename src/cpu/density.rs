@@ -1,0 +1,132 @@
+//! CPU twin of `shaders/density.wgsl`: continuity rate with delta-SPH, and the per-material
+//! normalised density of the paper's Eq. (5).
+
+use rayon::prelude::*;
+
+use crate::kernel::{eos_pressure, for_neighbours, kernel_dw, kernel_w};
+use crate::state::{Control, Params, Particle, Rate, is_wall};
+
+#[inline]
+fn dot(a: [f32; 2], b: [f32; 2]) -> f32 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// Density rate from the kicked velocities, with hydrostatically corrected delta-SPH diffusion.
+pub fn continuity(
+    params: &Params,
+    control: &Control,
+    particles: &[Particle],
+    cell_count: &[u32],
+    cell_start: &[u32],
+    sorted: &[u32],
+    rates: &mut [Rate],
+) {
+    if control.dt == 0.0 {
+        return;
+    }
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    let eps = 0.01 * h * h;
+    rates.par_iter_mut().enumerate().for_each(|(i, out)| {
+        let pi = particles[i];
+        if is_wall(pi.phase) {
+            return;
+        }
+        let mat = params.materials[pi.phase as usize];
+        let delta_coef = 2.0 * mat.delta * h * mat.c0;
+        let hydro_coef = mat.rho0 / (mat.c0 * mat.c0);
+        let mut drho = 0.0f32;
+        for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+            if j == i {
+                return;
+            }
+            let pj = particles[j];
+            let wall_j = is_wall(pj.phase);
+            if !wall_j && pj.phase != pi.phase {
+                return;
+            }
+            let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+            let r2 = dot(r, r);
+            if r2 >= support2 || r2 == 0.0 {
+                return;
+            }
+            let rr = r2.sqrt();
+            let s = kernel_dw(rr, h, params.kernel_norm) / rr;
+            let grad = [r[0] * s, r[1] * s];
+            let vol_j = pj.mass / pj.rho;
+            let vj = if wall_j { [0.0, 0.0] } else { pj.vel };
+            drho += pi.rho * vol_j * dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], grad);
+            if !wall_j && mat.delta > 0.0 {
+                let psi = (pj.rho - pi.rho) + hydro_coef * dot(params.gravity, r);
+                drho += delta_coef * psi * (-dot(r, grad)) / (r2 + eps) * vol_j;
+            }
+        });
+        out.drho = drho;
+    });
+}
+
+fn filter_due(params: &Params, control: &Control) -> bool {
+    params.filter_interval > 0 && control.step % params.filter_interval == 0 && !control.done()
+}
+
+/// Shepard-normalised summation density over the particle's own material into `rho_scratch`.
+pub fn normalize_density(
+    params: &Params,
+    control: &Control,
+    particles: &[Particle],
+    cell_count: &[u32],
+    cell_start: &[u32],
+    sorted: &[u32],
+    rho_scratch: &mut [f32],
+) {
+    if !filter_due(params, control) {
+        return;
+    }
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    rho_scratch.par_iter_mut().enumerate().for_each(|(i, out)| {
+        let pi = particles[i];
+        if is_wall(pi.phase) {
+            return;
+        }
+        let mut num = 0.0f32;
+        let mut den = 0.0f32;
+        for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+            let pj = particles[j];
+            if pj.phase != pi.phase {
+                return;
+            }
+            let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+            let r2 = r[0] * r[0] + r[1] * r[1];
+            if r2 >= support2 {
+                return;
+            }
+            let w = kernel_w(r2.sqrt(), h, params.kernel_norm);
+            num += pj.mass * w;
+            den += pj.mass / pj.rho * w;
+        });
+        *out = num / den;
+    });
+}
+
+/// Writes the normalised density back and updates the pressure from the equation of state.
+pub fn commit_density(
+    params: &Params,
+    control: &Control,
+    particles: &mut [Particle],
+    rho_scratch: &[f32],
+) {
+    if !filter_due(params, control) {
+        return;
+    }
+    particles
+        .par_iter_mut()
+        .zip(rho_scratch.par_iter())
+        .for_each(|(p, &rho)| {
+            if is_wall(p.phase) {
+                return;
+            }
+            p.rho = rho;
+            p.p = eos_pressure(rho, &params.materials[p.phase as usize]);
+        });
+}

@@ -1,0 +1,167 @@
+//! CPU reference backend: runs the step's passes with the Rust twins of the WGSL kernels, in
+//! the same order and with the same f32 arithmetic (parallel over particles with rayon).
+
+pub mod density;
+pub mod hash;
+pub mod integrate;
+pub mod momentum;
+pub mod scan;
+pub mod timestep;
+pub mod walls;
+
+use crate::backend::Backend;
+use crate::error::Result;
+use crate::params::{WORKGROUP, params_for};
+use crate::scene::Scene;
+use crate::schedule::{Pass, step_passes};
+use crate::state::{Control, Params, Particle, Rate};
+
+/// All state of the CPU backend, laid out as the GPU buffers are.
+pub struct CpuBackend {
+    pub params: Params,
+    pub control: Control,
+    pub particles: Vec<Particle>,
+    pub rates: Vec<Rate>,
+    pub particle_cell: Vec<u32>,
+    pub cell_count: Vec<u32>,
+    pub cell_start: Vec<u32>,
+    pub cell_cursor: Vec<u32>,
+    pub sorted: Vec<u32>,
+    pub rho_scratch: Vec<f32>,
+    pub dt_partials: Vec<f32>,
+    passes: Vec<Pass>,
+}
+
+impl CpuBackend {
+    /// Builds the backend with the scene's initial particles.
+    pub fn new(scene: &Scene) -> Self {
+        let params = params_for(scene);
+        let n = scene.particles.len();
+        let cells = params.n_cells as usize;
+        CpuBackend {
+            params,
+            control: Control::default(),
+            particles: scene.particles.clone(),
+            rates: vec![Rate::default(); n],
+            particle_cell: vec![0; n],
+            cell_count: vec![0; cells],
+            cell_start: vec![0; cells],
+            cell_cursor: vec![0; cells],
+            sorted: vec![0; n],
+            rho_scratch: vec![0.0; n],
+            dt_partials: vec![0.0; n.div_ceil(WORKGROUP as usize).max(1)],
+            passes: step_passes(scene),
+        }
+    }
+
+    /// Runs one pass.
+    pub fn run_pass(&mut self, pass: Pass) {
+        let p = &self.params;
+        let c = &self.control;
+        match pass {
+            Pass::ClearCells => hash::clear_cells(c, &mut self.cell_count),
+            Pass::CountCells => hash::count_cells(
+                p,
+                c,
+                &self.particles,
+                &mut self.particle_cell,
+                &mut self.cell_count,
+            ),
+            Pass::ScanCells => {
+                if !c.done() {
+                    self.cell_start.copy_from_slice(&self.cell_count);
+                    scan::exclusive_scan(&mut self.cell_start);
+                    self.cell_cursor.copy_from_slice(&self.cell_start);
+                }
+            }
+            Pass::ScatterCells => hash::scatter_cells(
+                c,
+                &self.particle_cell,
+                &mut self.cell_cursor,
+                &mut self.sorted,
+            ),
+            Pass::SortCells => {
+                hash::sort_cells(c, &self.cell_start, &self.cell_count, &mut self.sorted)
+            }
+            Pass::NormalizeDensity => density::normalize_density(
+                p,
+                c,
+                &self.particles,
+                &self.cell_count,
+                &self.cell_start,
+                &self.sorted,
+                &mut self.rho_scratch,
+            ),
+            Pass::CommitDensity => {
+                density::commit_density(p, c, &mut self.particles, &self.rho_scratch)
+            }
+            Pass::WallState => walls::wall_state(
+                p,
+                c,
+                &mut self.particles,
+                &self.cell_count,
+                &self.cell_start,
+                &self.sorted,
+            ),
+            Pass::Momentum => momentum::momentum(
+                p,
+                c,
+                &self.particles,
+                &self.cell_count,
+                &self.cell_start,
+                &self.sorted,
+                &mut self.rates,
+            ),
+            Pass::DtPartial => {
+                timestep::dt_partial(p, &self.particles, &self.rates, &mut self.dt_partials)
+            }
+            Pass::DtFinal => timestep::dt_final(p, &mut self.control, &self.dt_partials),
+            Pass::Kick => integrate::kick(p, c, &mut self.particles, &self.rates),
+            Pass::Continuity => density::continuity(
+                p,
+                c,
+                &self.particles,
+                &self.cell_count,
+                &self.cell_start,
+                &self.sorted,
+                &mut self.rates,
+            ),
+            Pass::Drift => integrate::drift(p, c, &mut self.particles, &self.rates),
+        }
+    }
+
+    /// One full time step.
+    pub fn step(&mut self) {
+        for k in 0..self.passes.len() {
+            self.run_pass(self.passes[k]);
+        }
+    }
+}
+
+impl Backend for CpuBackend {
+    fn kind(&self) -> &'static str {
+        "cpu"
+    }
+
+    fn adapter(&self) -> String {
+        format!("CPU reference ({} threads)", rayon::current_num_threads())
+    }
+
+    fn advance(&mut self, duration: f64) -> Result<()> {
+        self.control.elapsed = 0.0;
+        self.control.dt = 0.0;
+        self.control.target = duration as f32;
+        while !self.control.done() {
+            self.step();
+        }
+        Ok(())
+    }
+
+    fn steps(&mut self) -> Result<u64> {
+        Ok(self.control.step as u64)
+    }
+
+    fn particles(&mut self) -> Result<Vec<Particle>> {
+        Ok(self.particles.clone())
+    }
+}

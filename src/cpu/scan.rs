@@ -1,0 +1,76 @@
+//! CPU twin of `shaders/scan.wgsl`: blocked exclusive prefix sum.
+
+/// Elements per scan block (the WGSL workgroup size).
+pub const SCAN_BLOCK: usize = 256;
+
+/// Scans each block of `data` in place (exclusive) and writes block totals to `sums`.
+pub fn scan_blocks(data: &mut [u32], sums: &mut [u32]) {
+    for (b, block) in data.chunks_mut(SCAN_BLOCK).enumerate() {
+        let mut acc = 0u32;
+        for v in block.iter_mut() {
+            let x = *v;
+            *v = acc;
+            acc = acc.wrapping_add(x);
+        }
+        sums[b] = acc;
+    }
+}
+
+/// Adds each block's scanned offset back to its elements.
+pub fn scan_add(data: &mut [u32], sums: &[u32]) {
+    for (b, block) in data.chunks_mut(SCAN_BLOCK).enumerate() {
+        for v in block.iter_mut() {
+            *v = v.wrapping_add(sums[b]);
+        }
+    }
+}
+
+/// Sizes of the scan levels for `n` elements: level 0 is the data, each next level holds one
+/// total per block of the level below, up to the first level that fits in one block; a last
+/// one-element level receives the grand total.
+pub fn scan_levels(n: usize) -> Vec<usize> {
+    let mut levels = vec![n.max(1)];
+    while *levels.last().unwrap() > SCAN_BLOCK {
+        let next = levels.last().unwrap().div_ceil(SCAN_BLOCK);
+        levels.push(next);
+    }
+    levels.push(1);
+    levels
+}
+
+/// Full exclusive scan through the levels, in the order the GPU dispatches it.
+pub fn exclusive_scan(data: &mut [u32]) {
+    let sizes = scan_levels(data.len());
+    let mut levels: Vec<Vec<u32>> = vec![data.to_vec()];
+    levels.extend(sizes[1..].iter().map(|&n| vec![0; n]));
+    let top = levels.len() - 1;
+    for l in 0..top {
+        let (lo, hi) = levels.split_at_mut(l + 1);
+        scan_blocks(&mut lo[l], &mut hi[0]);
+    }
+    // Level top-1 fits one block and is complete; add offsets down from there.
+    for l in (0..top.saturating_sub(1)).rev() {
+        let (lo, hi) = levels.split_at_mut(l + 1);
+        scan_add(&mut lo[l], &hi[0]);
+    }
+    data.copy_from_slice(&levels[0]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn multi_level_scan_is_exclusive_prefix_sum() {
+        for n in [1usize, 7, 256, 257, 70_000] {
+            let input: Vec<u32> = (0..n as u32).map(|i| (i * 7919) % 13).collect();
+            let mut data = input.clone();
+            exclusive_scan(&mut data);
+            let mut acc = 0;
+            for (k, &x) in input.iter().enumerate() {
+                assert_eq!(data[k], acc, "n {n} k {k}");
+                acc += x;
+            }
+        }
+    }
+}

@@ -1,0 +1,500 @@
+//! GPU backend on wgpu: buffers shared with the WGSL kernels, pipelines built from naga
+//! reflection, the step recorded as dispatches, and read-backs only at chunk ends.
+
+pub mod context;
+pub mod shaders;
+
+use std::collections::HashMap;
+
+use wgpu::util::DeviceExt;
+
+pub use context::GpuContext;
+
+use crate::backend::Backend;
+use crate::cpu::CpuBackend;
+use crate::cpu::scan::{SCAN_BLOCK, scan_levels};
+use crate::error::{Error, Result};
+use crate::params::{WORKGROUP, params_for};
+use crate::scene::Scene;
+use crate::schedule::{Pass, step_passes};
+use crate::state::{Control, Params, Particle, Rate};
+use shaders::Access;
+
+/// Most steps recorded into one command buffer.
+const MAX_BATCH: u64 = 256;
+
+struct ScanLevel {
+    size: u32,
+    bind_group: wgpu::BindGroup,
+}
+
+/// The GPU backend.
+pub struct GpuBackend {
+    ctx: GpuContext,
+    params: Params,
+    buffers: HashMap<&'static str, wgpu::Buffer>,
+    pipelines: HashMap<&'static str, wgpu::ComputePipeline>,
+    bind_groups: HashMap<&'static str, wgpu::BindGroup>,
+    scan: Vec<ScanLevel>,
+    passes: Vec<Pass>,
+    step: u32,
+    /// Upper bound of a step: the CFL limit at rest.
+    dt_bound: f64,
+    /// Mean step of the last chunk, to size the next batch.
+    dt_mean: Option<f64>,
+}
+
+/// Buffers and the element size of each: (name, bytes per element, elements).
+fn buffer_plan(p: &Params) -> Vec<(&'static str, u64, u64)> {
+    let n = p.n_particles.max(1) as u64;
+    let cells = p.n_cells.max(1) as u64;
+    vec![
+        ("control", 16, 1),
+        ("particles", std::mem::size_of::<Particle>() as u64, n),
+        ("rates", std::mem::size_of::<Rate>() as u64, n),
+        ("particle_cell", 4, n),
+        ("sorted", 4, n),
+        ("rho_scratch", 4, n),
+        ("cell_count", 4, cells),
+        ("cell_start", 4, cells),
+        ("cell_cursor", 4, cells),
+        ("dt_partials", 4, p.n_partials.max(1) as u64),
+    ]
+}
+
+/// Entry points of each kernel file, with what they are dispatched over.
+#[derive(Clone, Copy)]
+enum Over {
+    Particles,
+    Cells,
+    One,
+}
+
+fn entry(pass: Pass) -> (&'static str, &'static str, Over) {
+    match pass {
+        Pass::ClearCells => ("hash", "clear_cells", Over::Cells),
+        Pass::CountCells => ("hash", "count_cells", Over::Particles),
+        Pass::ScatterCells => ("hash", "scatter_cells", Over::Particles),
+        Pass::SortCells => ("hash", "sort_cells", Over::Cells),
+        Pass::NormalizeDensity => ("density", "normalize_density", Over::Particles),
+        Pass::CommitDensity => ("density", "commit_density", Over::Particles),
+        Pass::WallState => ("walls", "wall_state", Over::Particles),
+        Pass::Momentum => ("momentum", "momentum", Over::Particles),
+        Pass::DtPartial => ("timestep", "dt_partial", Over::Particles),
+        Pass::DtFinal => ("timestep", "dt_final", Over::One),
+        Pass::Kick => ("integrate", "kick", Over::Particles),
+        Pass::Continuity => ("density", "continuity", Over::Particles),
+        Pass::Drift => ("integrate", "drift", Over::Particles),
+        Pass::ScanCells => ("scan", "scan_blocks", Over::Cells),
+    }
+}
+
+/// Workgroup counts for `groups` workgroups, split over y past the 65535 limit.
+fn grid(groups: u32) -> (u32, u32) {
+    let groups = groups.max(1);
+    if groups <= 65535 {
+        (groups, 1)
+    } else {
+        (65535, groups.div_ceil(65535))
+    }
+}
+
+fn layout_entry(binding: u32, access: Access) -> wgpu::BindGroupLayoutEntry {
+    let ty = match access {
+        Access::Uniform => wgpu::BufferBindingType::Uniform,
+        Access::ReadOnly => wgpu::BufferBindingType::Storage { read_only: true },
+        Access::ReadWrite => wgpu::BufferBindingType::Storage { read_only: false },
+    };
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+impl GpuBackend {
+    /// Uploads the scene to the device and builds every pipeline it needs.
+    pub fn new(scene: &Scene, ctx: GpuContext) -> Result<Self> {
+        let params = params_for(scene);
+        let limits = &ctx.limits;
+        let max_binding = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        for (name, elem, count) in buffer_plan(&params) {
+            let bytes = elem * count;
+            if bytes > max_binding {
+                let field = if name.starts_with("cell") {
+                    "domain"
+                } else {
+                    "bodies"
+                };
+                let what = if field == "domain" {
+                    format!("{count} grid cells of size 2h")
+                } else {
+                    format!("{count} particles")
+                };
+                return Err(Error::Limits {
+                    field: field.into(),
+                    message: format!(
+                        "{what} need {:.1} MiB in the `{name}` buffer, more than the {:.1} MiB \
+                         adapter `{}` allows per storage binding; use a coarser particle \
+                         spacing or a smaller domain",
+                        bytes as f64 / 1048576.0,
+                        max_binding as f64 / 1048576.0,
+                        ctx.info.name
+                    ),
+                });
+            }
+        }
+        let device = &ctx.device;
+        let usage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_DST
+            | wgpu::BufferUsages::COPY_SRC;
+        let mut buffers = HashMap::new();
+        for (name, elem, count) in buffer_plan(&params) {
+            let buf = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(name),
+                size: elem * count,
+                usage,
+                mapped_at_creation: false,
+            });
+            buffers.insert(name, buf);
+        }
+        buffers.insert(
+            "params",
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("params"),
+                contents: bytemuck::bytes_of(&params),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            }),
+        );
+
+        // Pipelines and bind groups of every kernel file, from naga reflection.
+        let mut pipelines = HashMap::new();
+        let mut bind_groups = HashMap::new();
+        let mut scan = Vec::new();
+        for &(stem, _, _) in shaders::KERNELS {
+            let module = shaders::parse(stem).map_err(Error::Gpu)?;
+            let binds = shaders::bindings(&module);
+            let entries: Vec<_> = binds
+                .iter()
+                .map(|b| layout_entry(b.binding, b.access))
+                .collect();
+            let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(stem),
+                entries: &entries,
+            });
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(stem),
+                bind_group_layouts: &[Some(&bgl)],
+                immediate_size: 0,
+            });
+            let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(stem),
+                source: wgpu::ShaderSource::Wgsl(
+                    shaders::source(stem).expect("listed kernel").into(),
+                ),
+            });
+            for ep in shaders::entry_points(&module) {
+                let name: &'static str = Box::leak(ep.into_boxed_str());
+                let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(name),
+                    layout: Some(&layout),
+                    module: &shader,
+                    entry_point: Some(name),
+                    compilation_options: Default::default(),
+                    cache: None,
+                });
+                pipelines.insert(name, pipeline);
+            }
+            if stem == "scan" {
+                scan = Self::scan_levels(device, &bgl, &buffers, params.n_cells);
+                continue;
+            }
+            let group_entries: Vec<_> = binds
+                .iter()
+                .map(|b| {
+                    let buf = buffers
+                        .get(b.name.as_str())
+                        .unwrap_or_else(|| panic!("{stem}.wgsl binds unknown buffer `{}`", b.name));
+                    wgpu::BindGroupEntry {
+                        binding: b.binding,
+                        resource: buf.as_entire_binding(),
+                    }
+                })
+                .collect();
+            let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(stem),
+                layout: &bgl,
+                entries: &group_entries,
+            });
+            bind_groups.insert(stem, bg);
+        }
+
+        let c0_max = scene
+            .materials
+            .iter()
+            .flatten()
+            .map(|m| m.c0)
+            .fold(0.0, f64::max);
+        let gpu = GpuBackend {
+            params,
+            buffers,
+            pipelines,
+            bind_groups,
+            scan,
+            passes: step_passes(scene),
+            step: 0,
+            dt_bound: scene.run.cfl * scene.h / c0_max.max(1e-30),
+            dt_mean: None,
+            ctx,
+        };
+        gpu.write("particles", bytemuck::cast_slice(&scene.particles));
+        gpu.ctx.check()?;
+        Ok(gpu)
+    }
+
+    fn scan_levels(
+        device: &wgpu::Device,
+        bgl: &wgpu::BindGroupLayout,
+        buffers: &HashMap<&'static str, wgpu::Buffer>,
+        n_cells: u32,
+    ) -> Vec<ScanLevel> {
+        let sizes = scan_levels(n_cells as usize);
+        let mut level_bufs: Vec<wgpu::Buffer> = vec![buffers["cell_start"].clone()];
+        for (l, &n) in sizes.iter().enumerate().skip(1) {
+            level_bufs.push(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(&format!("scan level {l}")),
+                size: 4 * n as u64,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }));
+        }
+        (0..sizes.len() - 1)
+            .map(|l| {
+                let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("scan params"),
+                    contents: bytemuck::cast_slice(&[sizes[l] as u32, 0, 0, 0]),
+                    usage: wgpu::BufferUsages::UNIFORM,
+                });
+                let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("scan level"),
+                    layout: bgl,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: uniform.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: level_bufs[l].as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: level_bufs[l + 1].as_entire_binding(),
+                        },
+                    ],
+                });
+                ScanLevel {
+                    size: sizes[l] as u32,
+                    bind_group,
+                }
+            })
+            .collect()
+    }
+
+    /// The device context.
+    pub fn context(&self) -> &GpuContext {
+        &self.ctx
+    }
+
+    /// Uniform parameters in use.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    fn write(&self, name: &str, bytes: &[u8]) {
+        self.ctx.queue.write_buffer(&self.buffers[name], 0, bytes);
+    }
+
+    /// Replaces the whole device state with the CPU backend's (same layout, buffer by buffer).
+    pub fn load_from(&mut self, cpu: &CpuBackend) {
+        self.params = cpu.params;
+        self.write("params", bytemuck::bytes_of(&cpu.params));
+        self.write("control", bytemuck::bytes_of(&cpu.control));
+        self.write("particles", bytemuck::cast_slice(&cpu.particles));
+        self.write("rates", bytemuck::cast_slice(&cpu.rates));
+        self.write("particle_cell", bytemuck::cast_slice(&cpu.particle_cell));
+        self.write("sorted", bytemuck::cast_slice(&cpu.sorted));
+        self.write("rho_scratch", bytemuck::cast_slice(&cpu.rho_scratch));
+        self.write("cell_count", bytemuck::cast_slice(&cpu.cell_count));
+        self.write("cell_start", bytemuck::cast_slice(&cpu.cell_start));
+        self.write("cell_cursor", bytemuck::cast_slice(&cpu.cell_cursor));
+        self.write("dt_partials", bytemuck::cast_slice(&cpu.dt_partials));
+        self.step = cpu.control.step;
+    }
+
+    /// Reads a whole buffer back as `T`s.
+    pub fn read<T: bytemuck::Pod>(&self, name: &str) -> Result<Vec<T>> {
+        let buf = &self.buffers[name];
+        let bytes = self.ctx.read_buffer(buf, buf.size())?;
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
+    }
+
+    /// Reads the control block.
+    pub fn control(&self) -> Result<Control> {
+        Ok(self.read::<Control>("control")?[0])
+    }
+
+    fn dispatch(&self, cpass: &mut wgpu::ComputePass<'_>, pass: Pass) {
+        let (stem, name, over) = entry(pass);
+        let groups = match over {
+            Over::Particles => self.params.n_particles.div_ceil(WORKGROUP),
+            Over::Cells => self.params.n_cells.div_ceil(WORKGROUP),
+            Over::One => 1,
+        };
+        let (x, y) = grid(groups);
+        cpass.set_pipeline(&self.pipelines[name]);
+        cpass.set_bind_group(0, &self.bind_groups[stem], &[]);
+        cpass.dispatch_workgroups(x, y, 1);
+    }
+
+    fn encode_scan(&self, enc: &mut wgpu::CommandEncoder) {
+        let bytes = 4 * self.params.n_cells as u64;
+        enc.copy_buffer_to_buffer(
+            &self.buffers["cell_count"],
+            0,
+            &self.buffers["cell_start"],
+            0,
+            bytes,
+        );
+        {
+            let mut cpass = enc.begin_compute_pass(&Default::default());
+            let top = self.scan.len();
+            for level in &self.scan {
+                let (x, y) = grid(level.size.div_ceil(SCAN_BLOCK as u32));
+                cpass.set_pipeline(&self.pipelines["scan_blocks"]);
+                cpass.set_bind_group(0, &level.bind_group, &[]);
+                cpass.dispatch_workgroups(x, y, 1);
+            }
+            // The top level fits one block and is complete; add offsets downwards.
+            for level in self.scan[..top.saturating_sub(1)].iter().rev() {
+                let (x, y) = grid(level.size.div_ceil(SCAN_BLOCK as u32));
+                cpass.set_pipeline(&self.pipelines["scan_add"]);
+                cpass.set_bind_group(0, &level.bind_group, &[]);
+                cpass.dispatch_workgroups(x, y, 1);
+            }
+        }
+        enc.copy_buffer_to_buffer(
+            &self.buffers["cell_start"],
+            0,
+            &self.buffers["cell_cursor"],
+            0,
+            bytes,
+        );
+    }
+
+    /// Records `passes` in order; consecutive dispatches share one compute pass.
+    fn encode(&self, enc: &mut wgpu::CommandEncoder, passes: &[Pass]) {
+        let mut k = 0;
+        while k < passes.len() {
+            if passes[k] == Pass::ScanCells {
+                self.encode_scan(enc);
+                k += 1;
+                continue;
+            }
+            let mut cpass = enc.begin_compute_pass(&Default::default());
+            while k < passes.len() && passes[k] != Pass::ScanCells {
+                self.dispatch(&mut cpass, passes[k]);
+                k += 1;
+            }
+        }
+    }
+
+    /// Runs one pass and waits for it (kernel tests).
+    pub fn run_pass(&self, pass: Pass) -> Result<()> {
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        self.encode(&mut enc, &[pass]);
+        self.ctx.queue.submit([enc.finish()]);
+        self.ctx.wait()?;
+        self.ctx.check()
+    }
+
+    fn submit_steps(&self, steps: u64) {
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        for _ in 0..steps {
+            self.encode(&mut enc, &self.passes);
+        }
+        self.ctx.queue.submit([enc.finish()]);
+    }
+}
+
+impl Backend for GpuBackend {
+    fn kind(&self) -> &'static str {
+        "gpu"
+    }
+
+    fn adapter(&self) -> String {
+        self.ctx.adapter_name()
+    }
+
+    fn advance(&mut self, duration: f64) -> Result<()> {
+        let start = Control {
+            elapsed: 0.0,
+            dt: 0.0,
+            target: duration as f32,
+            step: self.step,
+        };
+        self.write("control", bytemuck::bytes_of(&start));
+        // The first batch cannot overshoot: no step is longer than the CFL limit at rest.
+        let mut estimate = match self.dt_mean {
+            Some(dt) => (duration / dt * 1.02).ceil() as u64 + 1,
+            None => (duration / self.dt_bound).ceil() as u64,
+        };
+        let max_steps = 1000 * ((duration / self.dt_bound).ceil() as u64 + 1);
+        loop {
+            let mut left = estimate.max(1);
+            while left > 0 {
+                let batch = left.min(MAX_BATCH);
+                self.submit_steps(batch);
+                left -= batch;
+            }
+            let c = self.control()?;
+            let taken = (c.step - start.step) as u64;
+            if c.done() {
+                self.step = c.step;
+                if taken > 0 {
+                    self.dt_mean = Some(duration / taken as f64);
+                }
+                return Ok(());
+            }
+            if taken > max_steps {
+                return Err(Error::Gpu(format!(
+                    "time step collapsed: {taken} steps covered only {} of {duration} s",
+                    c.elapsed
+                )));
+            }
+            let mean = if taken > 0 {
+                c.elapsed as f64 / taken as f64
+            } else {
+                self.dt_bound
+            };
+            estimate = (((c.target - c.elapsed) as f64 / mean) * 1.02).ceil() as u64 + 1;
+        }
+    }
+
+    fn steps(&mut self) -> Result<u64> {
+        Ok(self.step as u64)
+    }
+
+    fn particles(&mut self) -> Result<Vec<Particle>> {
+        let mut v = self.read::<Particle>("particles")?;
+        v.truncate(self.params.n_particles as usize);
+        Ok(v)
+    }
+}

@@ -1,0 +1,106 @@
+//! The WGSL kernel sources, assembled with `common.wgsl`, and naga reflection of their
+//! bindings, used both to build bind group layouts and by the layout tests.
+
+use naga::{AddressSpace, StorageAccess};
+
+/// Shared declarations, prepended to every kernel file except `scan.wgsl`.
+pub const COMMON: &str = include_str!("../../shaders/common.wgsl");
+
+/// Every kernel file: (file stem, source, prepend common.wgsl).
+pub const KERNELS: &[(&str, &str, bool)] = &[
+    ("hash", include_str!("../../shaders/hash.wgsl"), true),
+    ("scan", include_str!("../../shaders/scan.wgsl"), false),
+    ("walls", include_str!("../../shaders/walls.wgsl"), true),
+    ("density", include_str!("../../shaders/density.wgsl"), true),
+    (
+        "momentum",
+        include_str!("../../shaders/momentum.wgsl"),
+        true,
+    ),
+    (
+        "timestep",
+        include_str!("../../shaders/timestep.wgsl"),
+        true,
+    ),
+    (
+        "integrate",
+        include_str!("../../shaders/integrate.wgsl"),
+        true,
+    ),
+];
+
+/// Full WGSL source of a kernel file.
+pub fn source(stem: &str) -> Option<String> {
+    KERNELS
+        .iter()
+        .find(|k| k.0 == stem)
+        .map(|&(_, src, common)| {
+            if common {
+                format!("{COMMON}\n{src}")
+            } else {
+                src.to_string()
+            }
+        })
+}
+
+/// How a kernel binds a buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Access {
+    Uniform,
+    ReadOnly,
+    ReadWrite,
+}
+
+/// A buffer binding of a kernel file, by global name.
+#[derive(Debug, Clone)]
+pub struct Binding {
+    pub name: String,
+    pub binding: u32,
+    pub access: Access,
+}
+
+/// Parses and validates a kernel's WGSL with naga.
+pub fn parse(stem: &str) -> Result<naga::Module, String> {
+    let src = source(stem).ok_or_else(|| format!("no kernel `{stem}`"))?;
+    let module = naga::front::wgsl::parse_str(&src)
+        .map_err(|e| format!("{stem}.wgsl: {}", e.emit_to_string(&src)))?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .map_err(|e| format!("{stem}.wgsl: {}", e.emit_to_string(&src)))?;
+    Ok(module)
+}
+
+/// The group-0 buffer bindings of a module, sorted by binding index.
+pub fn bindings(module: &naga::Module) -> Vec<Binding> {
+    let mut out: Vec<Binding> = module
+        .global_variables
+        .iter()
+        .filter_map(|(_, g)| {
+            let rb = g.binding.as_ref()?;
+            let access = match g.space {
+                AddressSpace::Uniform => Access::Uniform,
+                AddressSpace::Storage { access } if access.contains(StorageAccess::STORE) => {
+                    Access::ReadWrite
+                }
+                AddressSpace::Storage { .. } => Access::ReadOnly,
+                _ => return None,
+            };
+            debug_assert_eq!(rb.group, 0);
+            Some(Binding {
+                name: g.name.clone().unwrap_or_default(),
+                binding: rb.binding,
+                access,
+            })
+        })
+        .collect();
+    out.sort_by_key(|b| b.binding);
+    out
+}
+
+/// Entry point names of a module.
+pub fn entry_points(module: &naga::Module) -> Vec<String> {
+    module.entry_points.iter().map(|e| e.name.clone()).collect()
+}

@@ -1,0 +1,124 @@
+//! sph3: three-phase (soil-water-air) SPH after Sakai & Maeda (2008), on wgpu compute shaders
+//! with a CPU reference path that twins every kernel.
+//!
+//! Load a case with [`load_scene`], build a [`Simulation`] on a backend, advance it and read
+//! particles back; [`run::run_case`] does all of that and writes the outputs.
+
+pub mod backend;
+pub mod cpu;
+pub mod error;
+pub mod geometry;
+pub mod gpu;
+pub mod kernel;
+pub mod observe;
+pub mod output;
+pub mod params;
+pub mod run;
+pub mod scene;
+pub mod schedule;
+pub mod state;
+
+pub use error::{Error, Result};
+pub use scene::{Scene, load_scene, parse_scene};
+
+use backend::Backend;
+
+/// Which backend to run on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BackendChoice {
+    /// A hardware GPU, else a software adapter, else the CPU path.
+    Auto,
+    /// Any wgpu adapter (hardware or software); an error when there is none.
+    Gpu,
+    /// The CPU reference path.
+    Cpu,
+}
+
+/// A running simulation of a scene on one backend.
+pub struct Simulation {
+    scene: Scene,
+    backend: Box<dyn Backend>,
+    time: f64,
+    /// How the backend was chosen, for the user.
+    pub notice: String,
+}
+
+impl Simulation {
+    /// Builds the simulation, opening a GPU adapter as `choice` asks.
+    pub fn new(scene: Scene, choice: BackendChoice) -> Result<Self> {
+        let (backend, notice): (Box<dyn Backend>, String) = match choice {
+            BackendChoice::Cpu => (
+                Box::new(cpu::CpuBackend::new(&scene)),
+                "backend: cpu (requested)".into(),
+            ),
+            BackendChoice::Gpu => {
+                let ctx = gpu::GpuContext::open()?;
+                let b = gpu::GpuBackend::new(&scene, ctx)?;
+                let n = format!("backend: gpu on {} (requested)", b.adapter());
+                (Box::new(b), n)
+            }
+            BackendChoice::Auto => match gpu::GpuContext::open() {
+                Ok(ctx) => {
+                    let kind = if gpu::context::is_software(&ctx.info) {
+                        "software adapter, no hardware GPU found"
+                    } else {
+                        "hardware GPU"
+                    };
+                    let b = gpu::GpuBackend::new(&scene, ctx)?;
+                    let n = format!("backend: gpu on {} ({kind})", b.adapter());
+                    (Box::new(b), n)
+                }
+                Err(e) => (
+                    Box::new(cpu::CpuBackend::new(&scene)),
+                    format!("backend: cpu ({e})"),
+                ),
+            },
+        };
+        Ok(Simulation {
+            scene,
+            backend,
+            time: 0.0,
+            notice,
+        })
+    }
+
+    /// The scene being simulated.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Simulated time, seconds.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// `gpu` or `cpu`.
+    pub fn backend_kind(&self) -> &'static str {
+        self.backend.kind()
+    }
+
+    /// The device running the kernels.
+    pub fn adapter(&self) -> String {
+        self.backend.adapter()
+    }
+
+    /// Advances simulated time to `t` (no-op when already there).
+    pub fn advance_to(&mut self, t: f64) -> Result<()> {
+        let d = t - self.time;
+        if d > 0.0 {
+            self.backend.advance(d)?;
+            self.time = t;
+        }
+        Ok(())
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&mut self) -> Result<u64> {
+        self.backend.steps()
+    }
+
+    /// All particles (walls first, as in the scene).
+    pub fn particles(&mut self) -> Result<Vec<state::Particle>> {
+        self.backend.particles()
+    }
+}

@@ -1,0 +1,111 @@
+//! Command-line interface: `sph3 run CASE.json [--backend gpu|cpu] [--out DIR] [--end-time T]`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use sph3::BackendChoice;
+use sph3::run::{RunOptions, run_case};
+
+#[derive(Parser)]
+#[command(
+    name = "sph3",
+    version,
+    about = "Three-phase (soil-water-air) SPH on wgpu"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a case and write summary.json, observables.csv and VTU frames.
+    Run {
+        /// Case file (JSON).
+        case: PathBuf,
+        /// Backend; default: a GPU, else a software adapter, else the CPU path.
+        #[arg(long, value_enum)]
+        backend: Option<BackendArg>,
+        /// Output directory (default out/<case name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// End time in seconds, overriding the case.
+        #[arg(long)]
+        end_time: Option<f64>,
+        /// Skip VTU frames.
+        #[arg(long)]
+        no_frames: bool,
+        /// No progress on stderr.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Validate a case file and print what it holds.
+    Check {
+        /// Case file (JSON).
+        case: PathBuf,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum BackendArg {
+    Gpu,
+    Cpu,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            case,
+            backend,
+            out,
+            end_time,
+            no_frames,
+            quiet,
+        } => sph3::load_scene(&case).and_then(|scene| {
+            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
+            let opts = RunOptions {
+                backend: match backend {
+                    None => BackendChoice::Auto,
+                    Some(BackendArg::Gpu) => BackendChoice::Gpu,
+                    Some(BackendArg::Cpu) => BackendChoice::Cpu,
+                },
+                out_dir: out_dir.clone(),
+                end_time,
+                frames: !no_frames,
+                progress: !quiet,
+            };
+            let s = run_case(scene, &opts)?;
+            eprintln!(
+                "done: {} steps, {:.3} s simulated in {:.2} s wall ({:.2} M particle-steps/s) on {}; \
+                 outputs in {}",
+                s.steps,
+                s.sim_time_s,
+                s.wall_time_s,
+                s.particle_steps_per_s / 1e6,
+                s.adapter,
+                out_dir.display()
+            );
+            Ok(())
+        }),
+        Command::Check { case } => sph3::load_scene(&case).map(|s| {
+            println!(
+                "{}: {} moving particles {:?}, {} wall particles, dx = {} m, h = {} m",
+                s.name,
+                s.moving_count(),
+                s.material_counts(),
+                s.wall_count,
+                s.dx,
+                s.h
+            );
+        }),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,120 @@
+//! Observers evaluated on a particle snapshot: front position, point probes, energies, speed.
+//!
+//! They run on the host at observer intervals, on the state the backend read back.
+
+use crate::kernel::{kernel_norm, kernel_w};
+use crate::scene::{Observer, Quantity, Scene};
+use crate::state::{Particle, is_wall};
+
+/// Value of one observer on a snapshot of all particles (walls included).
+pub fn evaluate(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
+    let moving = |slot: Option<u32>| {
+        particles
+            .iter()
+            .filter(move |p| !is_wall(p.phase) && slot.is_none_or(|s| p.phase == s))
+    };
+    match obs {
+        Observer::Front { slot, origin, .. } => front(scene, particles, *slot) - origin,
+        Observer::Probe {
+            quantity, point, ..
+        } => probe(scene, particles, *quantity, *point),
+        Observer::KineticEnergy { slot, .. } => {
+            moving(*slot).map(|p| 0.5 * p.mass as f64 * speed2(p)).sum()
+        }
+        Observer::PotentialEnergy { slot, .. } => moving(*slot)
+            .map(|p| {
+                -(p.mass as f64)
+                    * (scene.gravity[0] * p.pos[0] as f64 + scene.gravity[1] * p.pos[1] as f64)
+            })
+            .sum(),
+        Observer::MaxSpeed { slot, .. } => {
+            moving(*slot).map(|p| speed2(p).sqrt()).fold(0.0, f64::max)
+        }
+    }
+}
+
+fn speed2(p: &Particle) -> f64 {
+    (p.vel[0] as f64).powi(2) + (p.vel[1] as f64).powi(2)
+}
+
+/// Largest x of the material's particles that have a same-material neighbour within 2h
+/// (isolated spray does not count).
+pub fn front(scene: &Scene, particles: &[Particle], slot: u32) -> f64 {
+    let pts: Vec<[f64; 2]> = particles
+        .iter()
+        .filter(|p| p.phase == slot)
+        .map(|p| [p.pos[0] as f64, p.pos[1] as f64])
+        .collect();
+    let support = 2.0 * scene.h;
+    let cell = |p: [f64; 2]| {
+        (
+            (p[0] / support).floor() as i64,
+            (p[1] / support).floor() as i64,
+        )
+    };
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (k, &p) in pts.iter().enumerate() {
+        grid.entry(cell(p)).or_default().push(k);
+    }
+    let mut order: Vec<usize> = (0..pts.len()).collect();
+    order.sort_by(|&a, &b| pts[b][0].total_cmp(&pts[a][0]));
+    for k in order {
+        let p = pts[k];
+        let (cx, cy) = cell(p);
+        let has_neighbour = (-1..=1).any(|dy| {
+            (-1..=1).any(|dx| {
+                grid.get(&(cx + dx, cy + dy)).is_some_and(|v| {
+                    v.iter().any(|&j| {
+                        j != k && {
+                            let d = [pts[j][0] - p[0], pts[j][1] - p[1]];
+                            d[0] * d[0] + d[1] * d[1] < support * support
+                        }
+                    })
+                })
+            })
+        });
+        if has_neighbour {
+            return p[0];
+        }
+    }
+    f64::NAN
+}
+
+/// Shepard-interpolated quantity of the moving particles at a point (NaN where none is near).
+pub fn probe(scene: &Scene, particles: &[Particle], q: Quantity, point: [f64; 2]) -> f64 {
+    let h = scene.h as f32;
+    let norm = kernel_norm(h);
+    let mut sum = 0.0f64;
+    let mut weight = 0.0f64;
+    for p in particles.iter().filter(|p| !is_wall(p.phase)) {
+        let d = [p.pos[0] - point[0] as f32, p.pos[1] - point[1] as f32];
+        let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        if r >= 2.0 * h {
+            continue;
+        }
+        let w = (kernel_w(r, h, norm) * p.mass / p.rho) as f64;
+        let v = match q {
+            Quantity::Pressure => p.p as f64,
+            Quantity::Density => p.rho as f64,
+            Quantity::Vx => p.vel[0] as f64,
+            Quantity::Vy => p.vel[1] as f64,
+            Quantity::Speed => speed2(p).sqrt(),
+        };
+        sum += w * v;
+        weight += w;
+    }
+    if weight > 0.0 { sum / weight } else { f64::NAN }
+}
+
+/// Total mechanical energy (kinetic + gravitational) of the moving particles.
+pub fn mechanical_energy(scene: &Scene, particles: &[Particle]) -> f64 {
+    particles
+        .iter()
+        .filter(|p| !is_wall(p.phase))
+        .map(|p| {
+            let m = p.mass as f64;
+            0.5 * m * speed2(p)
+                - m * (scene.gravity[0] * p.pos[0] as f64 + scene.gravity[1] * p.pos[1] as f64)
+        })
+        .sum()
+}

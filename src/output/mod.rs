@@ -1,0 +1,77 @@
+//! Run outputs: VTU frames with their `.pvd` series, `observables.csv` and `summary.json`.
+
+pub mod vtu;
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+
+/// Contents of `summary.json`. The first keys are read by scripts outside the project: keep them.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    pub case: String,
+    /// All moving particles.
+    pub particles: usize,
+    pub wall_particles: usize,
+    pub steps: u64,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+    /// `gpu` or `cpu`.
+    pub backend: String,
+    pub adapter: String,
+    /// Moving particles per material.
+    pub materials: BTreeMap<String, usize>,
+    /// Moving particle-steps per wall-clock second.
+    pub particle_steps_per_s: f64,
+    pub particle_spacing: f64,
+    pub smoothing_length: f64,
+    pub frames: usize,
+}
+
+/// Writes `summary.json`.
+pub fn write_summary(dir: &Path, s: &Summary) -> Result<()> {
+    let path = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(s).expect("summary serialises");
+    std::fs::write(&path, text + "\n").map_err(|e| Error::io(path, e))
+}
+
+/// `observables.csv`, written row by row as the run goes.
+pub struct ObservablesCsv {
+    path: PathBuf,
+    out: std::io::BufWriter<std::fs::File>,
+}
+
+impl ObservablesCsv {
+    /// Creates the file with the header `t,<observer>...`.
+    pub fn create(dir: &Path, names: &[&str]) -> Result<Self> {
+        let path = dir.join("observables.csv");
+        let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+        let mut csv = ObservablesCsv {
+            out: std::io::BufWriter::new(file),
+            path,
+        };
+        let header = std::iter::once("t")
+            .chain(names.iter().copied())
+            .collect::<Vec<_>>();
+        csv.line(&header.join(","))?;
+        Ok(csv)
+    }
+
+    fn line(&mut self, s: &str) -> Result<()> {
+        writeln!(self.out, "{s}").map_err(|e| Error::io(&self.path, e))
+    }
+
+    /// Appends one row.
+    pub fn row(&mut self, t: f64, values: &[f64]) -> Result<()> {
+        let mut s = format!("{t:.6}");
+        for v in values {
+            s.push_str(&format!(",{v:.6e}"));
+        }
+        self.line(&s)?;
+        self.out.flush().map_err(|e| Error::io(&self.path, e))
+    }
+}

@@ -1,0 +1,201 @@
+//! Runs a case end to end: chunks of simulated time between observer rows and frames,
+//! progress on stderr, outputs in the run directory.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use crate::error::{Error, Result};
+use crate::output::{ObservablesCsv, Summary, vtu, write_summary};
+use crate::scene::Scene;
+use crate::state::{Particle, is_wall};
+use crate::{BackendChoice, Simulation, observe};
+
+/// Options of a run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub backend: BackendChoice,
+    pub out_dir: PathBuf,
+    /// Overrides the case's end time.
+    pub end_time: Option<f64>,
+    /// Write VTU frames (observables and summary are always written).
+    pub frames: bool,
+    /// Print progress to stderr.
+    pub progress: bool,
+}
+
+/// Times at which the run stops to observe (`.0`) and/or write a frame (`.1`).
+fn events(end: f64, observe_every: f64, frame_every: f64) -> Vec<(f64, bool, bool)> {
+    let mut out: Vec<(f64, bool, bool)> = Vec::new();
+    let tol = 1e-9 * end;
+    let mut add = |t: f64, obs: bool, frame: bool| {
+        if let Some(e) = out.iter_mut().find(|e| (e.0 - t).abs() <= tol) {
+            e.1 |= obs;
+            e.2 |= frame;
+        } else {
+            out.push((t, obs, frame));
+        }
+    };
+    for (every, obs) in [(observe_every, true), (frame_every, false)] {
+        let n = (end / every + 1e-9).floor() as u64;
+        for k in 1..=n {
+            add((k as f64 * every).min(end), obs, !obs);
+        }
+    }
+    add(end, true, true);
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+/// The first non-finite value in a snapshot: (particle index, quantity).
+fn first_bad(particles: &[Particle]) -> Option<(usize, &'static str)> {
+    particles.iter().enumerate().find_map(|(i, p)| {
+        if is_wall(p.phase) {
+            None
+        } else if !(p.pos[0].is_finite() && p.pos[1].is_finite()) {
+            Some((i, "position"))
+        } else if !(p.vel[0].is_finite() && p.vel[1].is_finite()) {
+            Some((i, "velocity"))
+        } else if !(p.rho.is_finite() && p.rho > 0.0) {
+            Some((i, "density"))
+        } else if !p.p.is_finite() {
+            Some((i, "pressure"))
+        } else {
+            None
+        }
+    })
+}
+
+/// Runs `scene` and writes summary.json, observables.csv and (optionally) frames.
+pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
+    let dir = &opts.out_dir;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let end = opts.end_time.unwrap_or(scene.run.end_time);
+    if !(end.is_finite() && end > 0.0) {
+        return Err(Error::Case {
+            path: "--end-time".into(),
+            field: "end_time".into(),
+            message: format!("must be a positive number, got {end}"),
+        });
+    }
+    let name = scene.name.clone();
+    let mut sim = Simulation::new(scene, opts.backend)?;
+    if opts.progress {
+        eprintln!(
+            "{name}: {} moving + {} wall particles, to t = {end} s; {}",
+            sim.scene().moving_count(),
+            sim.scene().wall_count,
+            sim.notice
+        );
+    }
+    let observers = sim.scene().observers.clone();
+    let names: Vec<&str> = observers.iter().map(|o| o.name()).collect();
+    let mut csv = ObservablesCsv::create(dir, &names)?;
+    let mut frames: Vec<(f64, String)> = Vec::new();
+    let frames_dir = dir.join("frames");
+    if opts.frames {
+        std::fs::create_dir_all(&frames_dir).map_err(|e| Error::io(&frames_dir, e))?;
+    }
+
+    let record = |sim: &mut Simulation,
+                  csv: &mut ObservablesCsv,
+                  frames: &mut Vec<(f64, String)>,
+                  obs: bool,
+                  frame: bool|
+     -> Result<()> {
+        let particles = sim.particles()?;
+        let t = sim.time();
+        if let Some((i, what)) = first_bad(&particles) {
+            let steps = sim.steps()?;
+            return Err(Error::Gpu(format!(
+                "unstable: particle {i} has a non-finite {what} at t = {t:.6} s (step {steps}); \
+                 the last good frame is on disk; lower run.cfl or refine the spacing"
+            )));
+        }
+        if obs {
+            let values: Vec<f64> = observers
+                .iter()
+                .map(|o| observe::evaluate(o, sim.scene(), &particles))
+                .collect();
+            csv.row(t, &values)?;
+        }
+        if frame && opts.frames {
+            let moving: Vec<Particle> = particles
+                .into_iter()
+                .filter(|p| !is_wall(p.phase))
+                .collect();
+            let file = format!("{name}_{:04}.vtu", frames.len());
+            vtu::write_vtu(
+                &frames_dir.join(&file),
+                &moving,
+                &vtu::particle_fields(&moving),
+            )?;
+            frames.push((t, format!("frames/{file}")));
+            vtu::write_pvd(&dir.join(format!("{name}.pvd")), frames)?;
+        }
+        Ok(())
+    };
+
+    if opts.frames {
+        let walls: Vec<Particle> = sim.scene().particles[..sim.scene().wall_count].to_vec();
+        vtu::write_vtu(
+            &dir.join("walls.vtu"),
+            &walls,
+            &vtu::particle_fields(&walls),
+        )?;
+    }
+    let clock = Instant::now();
+    record(&mut sim, &mut csv, &mut frames, true, true)?;
+    let mut last_report = Instant::now();
+    for (t, obs, frame) in events(
+        end,
+        sim.scene().run.output_interval,
+        sim.scene().run.frame_interval,
+    ) {
+        sim.advance_to(t)?;
+        record(&mut sim, &mut csv, &mut frames, obs, frame)?;
+        if opts.progress && (last_report.elapsed().as_secs_f64() > 2.0 || t >= end) {
+            last_report = Instant::now();
+            let wall = clock.elapsed().as_secs_f64();
+            let eta = wall * (end - t) / t;
+            eprintln!(
+                "  t = {t:.4} / {end} s  steps {}  wall {wall:.1} s  eta {eta:.0} s",
+                sim.steps()?
+            );
+        }
+    }
+    let wall_time = clock.elapsed().as_secs_f64();
+    let steps = sim.steps()?;
+    let scene = sim.scene();
+    let summary = Summary {
+        case: name,
+        particles: scene.moving_count(),
+        wall_particles: scene.wall_count,
+        steps,
+        sim_time_s: sim.time(),
+        wall_time_s: wall_time,
+        backend: sim.backend_kind().into(),
+        adapter: sim.adapter(),
+        materials: scene.material_counts(),
+        particle_steps_per_s: scene.moving_count() as f64 * steps as f64 / wall_time,
+        particle_spacing: scene.dx,
+        smoothing_length: scene.h,
+        frames: frames.len(),
+    };
+    write_summary(dir, &summary)?;
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::events;
+
+    #[test]
+    fn events_cover_both_intervals_and_end() {
+        let e = events(1.0, 0.25, 0.5);
+        let t: Vec<f64> = e.iter().map(|e| e.0).collect();
+        assert_eq!(t, vec![0.25, 0.5, 0.75, 1.0]);
+        assert!(e[1].1 && e[1].2);
+        assert!(e[0].1 && !e[0].2);
+        assert!(e[3].1 && e[3].2);
+    }
+}

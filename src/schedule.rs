@@ -1,0 +1,85 @@
+//! The pass graph of one time step, derived from the scene: what a scene does not need is not
+//! scheduled (no walls: no wall pass; no density filter: no normalisation passes).
+
+use crate::scene::Scene;
+
+/// One pass of a time step. Each maps to WGSL entry points and their CPU twins.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pass {
+    /// Zero the cell counts (`hash.wgsl: clear_cells`).
+    ClearCells,
+    /// Cell of each particle and per-cell counts (`count_cells`).
+    CountCells,
+    /// Exclusive scan of the counts into cell starts (`scan.wgsl`, multi-dispatch).
+    ScanCells,
+    /// Particle ids into cell order (`scatter_cells`).
+    ScatterCells,
+    /// Canonical id order inside each cell (`sort_cells`).
+    SortCells,
+    /// Per-material normalised density, Eq. (5) (`density.wgsl: normalize_density`).
+    NormalizeDensity,
+    /// Write the normalised density back with its pressure (`commit_density`).
+    CommitDensity,
+    /// Wall pressure, density and velocity from the fluid (`walls.wgsl: wall_state`).
+    WallState,
+    /// Acceleration, Eq. (6) (`momentum.wgsl: momentum`).
+    Momentum,
+    /// Per-workgroup time-step limits (`timestep.wgsl: dt_partial`).
+    DtPartial,
+    /// Final step size and clock (`dt_final`).
+    DtFinal,
+    /// Leap-frog velocity update (`integrate.wgsl: kick`).
+    Kick,
+    /// Density rate from the kicked velocities (`density.wgsl: continuity`).
+    Continuity,
+    /// Leap-frog position and density update (`integrate.wgsl: drift`).
+    Drift,
+}
+
+impl Pass {
+    /// Name used in profiles.
+    pub fn name(self) -> &'static str {
+        match self {
+            Pass::ClearCells => "clear_cells",
+            Pass::CountCells => "count_cells",
+            Pass::ScanCells => "scan_cells",
+            Pass::ScatterCells => "scatter_cells",
+            Pass::SortCells => "sort_cells",
+            Pass::NormalizeDensity => "normalize_density",
+            Pass::CommitDensity => "commit_density",
+            Pass::WallState => "wall_state",
+            Pass::Momentum => "momentum",
+            Pass::DtPartial => "dt_partial",
+            Pass::DtFinal => "dt_final",
+            Pass::Kick => "kick",
+            Pass::Continuity => "continuity",
+            Pass::Drift => "drift",
+        }
+    }
+}
+
+/// The passes of one step for `scene`, in order.
+pub fn step_passes(scene: &Scene) -> Vec<Pass> {
+    let mut passes = vec![
+        Pass::ClearCells,
+        Pass::CountCells,
+        Pass::ScanCells,
+        Pass::ScatterCells,
+        Pass::SortCells,
+    ];
+    if scene.run.filter_interval > 0 {
+        passes.extend([Pass::NormalizeDensity, Pass::CommitDensity]);
+    }
+    if scene.wall_count > 0 {
+        passes.push(Pass::WallState);
+    }
+    passes.extend([
+        Pass::Momentum,
+        Pass::DtPartial,
+        Pass::DtFinal,
+        Pass::Kick,
+        Pass::Continuity,
+        Pass::Drift,
+    ]);
+    passes
+}

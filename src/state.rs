@@ -1,0 +1,109 @@
+//! Particle state and control blocks shared bit-for-bit with the WGSL shaders.
+//!
+//! Every struct here is `#[repr(C)]` and `Pod`; `tests/shaders.rs` checks with naga that the WGSL
+//! declarations in `shaders/common.wgsl` have the same size and member offsets.
+
+use bytemuck::{Pod, Zeroable};
+
+/// Number of material slots on the GPU (water, soil, air).
+pub const MATERIAL_SLOTS: usize = 3;
+/// Material slot of water.
+pub const WATER: u32 = 0;
+/// Material slot of soil (reserved: its passes land with the soil model).
+pub const SOIL: u32 = 1;
+/// Material slot of air (reserved: its passes land with the air model).
+pub const AIR: u32 = 2;
+/// Phase of a virtual boundary particle on a free-slip wall.
+pub const WALL_FREE_SLIP: u32 = 3;
+/// Phase of a virtual boundary particle on a no-slip wall.
+pub const WALL_NO_SLIP: u32 = 4;
+
+/// True for virtual boundary (wall) particles.
+pub fn is_wall(phase: u32) -> bool {
+    phase >= WALL_FREE_SLIP
+}
+
+/// One SPH particle: 32 bytes. Walls use the same record; their `vel`, `rho` and `p` hold the
+/// values extrapolated from the fluid by the `wall_state` pass.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Particle {
+    pub pos: [f32; 2],
+    pub vel: [f32; 2],
+    pub rho: f32,
+    pub p: f32,
+    pub mass: f32,
+    /// Material slot (`WATER`, `SOIL`, `AIR`) or wall kind (`WALL_FREE_SLIP`, `WALL_NO_SLIP`).
+    pub phase: u32,
+}
+
+/// Time derivatives from the momentum pass: acceleration and density rate. 16 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Rate {
+    pub acc: [f32; 2],
+    pub drho: f32,
+    pub _pad: f32,
+}
+
+/// Constants of one material slot. 32 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct MaterialParams {
+    /// Reference density (kg/m^3).
+    pub rho0: f32,
+    /// Numerical sound speed (m/s).
+    pub c0: f32,
+    /// Tait stiffness B = rho0 c0^2 / gamma (Pa).
+    pub stiffness: f32,
+    /// Artificial viscosity coefficient (Monaghan's alpha).
+    pub alpha: f32,
+    /// delta-SPH density diffusion coefficient (0 disables it).
+    pub delta: f32,
+    pub _pad: [f32; 3],
+}
+
+/// Uniform parameters of a simulation, written once. 160 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Params {
+    pub grid_origin: [f32; 2],
+    pub cell_size: f32,
+    pub inv_cell_size: f32,
+    pub grid_dim: [u32; 2],
+    pub n_particles: u32,
+    pub n_cells: u32,
+    pub gravity: [f32; 2],
+    /// Smoothing length h (support radius 2h).
+    pub h: f32,
+    /// Cubic B-spline normalisation 10 / (7 pi h^2) (the paper's Eq. 3: 15/(7 pi h^2) x 2/3).
+    pub kernel_norm: f32,
+    pub cfl: f32,
+    /// Steps between per-material density normalisations (Eq. 5); 0 disables them.
+    pub filter_interval: u32,
+    /// Number of workgroup partials of the time-step reduction.
+    pub n_partials: u32,
+    pub _pad: u32,
+    pub materials: [MaterialParams; MATERIAL_SLOTS],
+}
+
+/// Time control, written by the GPU's time-step reduction and read by every pass. 16 bytes.
+///
+/// `elapsed` counts from the start of the current host chunk (kept small so f32 is precise);
+/// steps stop advancing once `elapsed` reaches `target`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Control {
+    pub elapsed: f32,
+    pub dt: f32,
+    pub target: f32,
+    /// Steps taken since the start of the run (only steps with dt > 0 count).
+    pub step: u32,
+}
+
+impl Control {
+    /// True once the chunk's target time is reached: every pass then returns at once.
+    pub fn done(&self) -> bool {
+        self.elapsed >= self.target
+    }
+}
