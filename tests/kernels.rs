@@ -1,0 +1,268 @@
+//! Layer 2: every pass on the GPU against its CPU twin from identical random input state.
+//! Integers must agree exactly, floats to a relative 1e-4 of each field's scale.
+
+mod common;
+
+use sph3::cpu::CpuBackend;
+use sph3::gpu::GpuBackend;
+use sph3::kernel::eos_pressure;
+use sph3::schedule::Pass;
+use sph3::state::{Particle, Rate, is_wall};
+
+const HASH: [Pass; 5] = [
+    Pass::ClearCells,
+    Pass::CountCells,
+    Pass::ScanCells,
+    Pass::ScatterCells,
+    Pass::SortCells,
+];
+
+/// A jittered dam-break state with random velocities and densities, hashed, walls updated.
+fn random_state(domain_max: Option<[f64; 2]>) -> (sph3::Scene, CpuBackend) {
+    let scene = common::case_with("dam_break", |v| {
+        v["particle_spacing"] = serde_json::json!(0.0025);
+        if let Some(m) = domain_max {
+            v["domain"]["max"] = serde_json::json!(m);
+        }
+    });
+    let mut cpu = CpuBackend::new(&scene);
+    let mut rng = common::Lcg(7);
+    let dx = scene.dx as f32;
+    let mats = cpu.params.materials;
+    for p in cpu.particles.iter_mut() {
+        if is_wall(p.phase) {
+            continue;
+        }
+        p.pos[0] += 0.3 * dx * rng.next();
+        p.pos[1] += 0.3 * dx * rng.next();
+        p.vel = [0.5 * rng.next(), 0.5 * rng.next()];
+        p.rho *= 1.0 + 0.01 * rng.next();
+        p.p = eos_pressure(p.rho, &mats[p.phase as usize]);
+    }
+    cpu.control.target = 1.0;
+    cpu.control.dt = 1e-5;
+    for pass in HASH {
+        cpu.run_pass(pass);
+    }
+    cpu.run_pass(Pass::WallState);
+    cpu.run_pass(Pass::Momentum);
+    cpu.run_pass(Pass::Continuity);
+    (scene, cpu)
+}
+
+fn assert_close(what: &str, gpu: &[f32], cpu: &[f32], rtol: f32) {
+    assert_eq!(gpu.len(), cpu.len(), "{what}: lengths");
+    let scale = cpu.iter().fold(0.0f32, |m, v| m.max(v.abs())).max(1e-30);
+    for (k, (g, c)) in gpu.iter().zip(cpu).enumerate() {
+        let tol = rtol * (c.abs() + 1e-2 * scale);
+        assert!(
+            (g - c).abs() <= tol,
+            "{what}[{k}]: gpu {g} cpu {c} (tolerance {tol})"
+        );
+    }
+}
+
+fn particle_floats(p: &[Particle]) -> Vec<f32> {
+    p.iter()
+        .flat_map(|p| [p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.rho, p.p, p.mass])
+        .collect()
+}
+
+/// Runs `pass` on both backends from the same state and returns them for comparison.
+fn both(pass: Pass, setup: impl Fn(&mut CpuBackend)) -> Option<(CpuBackend, GpuBackend)> {
+    let ctx = common::gpu()?;
+    let (scene, mut cpu) = random_state(None);
+    setup(&mut cpu);
+    let mut gpu = GpuBackend::new(&scene, ctx).unwrap();
+    gpu.load_from(&cpu);
+    gpu.run_pass(pass).unwrap();
+    cpu.run_pass(pass);
+    Some((cpu, gpu))
+}
+
+#[test]
+fn count_cells_matches_exactly() {
+    let Some((cpu, gpu)) = both(Pass::CountCells, |c| c.run_pass(Pass::ClearCells)) else {
+        return;
+    };
+    assert_eq!(gpu.read::<u32>("particle_cell").unwrap(), cpu.particle_cell);
+    assert_eq!(gpu.read::<u32>("cell_count").unwrap(), cpu.cell_count);
+}
+
+#[test]
+fn clear_cells_zeroes_counts() {
+    let Some((cpu, gpu)) = both(Pass::ClearCells, |_| {}) else {
+        return;
+    };
+    assert!(cpu.cell_count.iter().all(|&c| c == 0));
+    assert_eq!(gpu.read::<u32>("cell_count").unwrap(), cpu.cell_count);
+}
+
+#[test]
+fn scan_matches_exactly_over_three_levels() {
+    let Some(ctx) = common::gpu() else {
+        return;
+    };
+    // A domain of > 65536 cells needs three scan levels.
+    let (scene, mut cpu) = random_state(Some([2.0, 2.0]));
+    assert!(cpu.params.n_cells > 65536, "{} cells", cpu.params.n_cells);
+    let mut gpu = GpuBackend::new(&scene, ctx).unwrap();
+    cpu.cell_start.fill(0);
+    cpu.cell_cursor.fill(0);
+    gpu.load_from(&cpu);
+    gpu.run_pass(Pass::ScanCells).unwrap();
+    cpu.run_pass(Pass::ScanCells);
+    assert_eq!(gpu.read::<u32>("cell_start").unwrap(), cpu.cell_start);
+    assert_eq!(gpu.read::<u32>("cell_cursor").unwrap(), cpu.cell_cursor);
+}
+
+#[test]
+fn scatter_then_sort_gives_the_canonical_order() {
+    let Some(ctx) = common::gpu() else {
+        return;
+    };
+    let (scene, mut cpu) = random_state(None);
+    cpu.run_pass(Pass::ScanCells); // cursor back to the cell starts
+    cpu.sorted.fill(u32::MAX);
+    let mut gpu = GpuBackend::new(&scene, ctx).unwrap();
+    gpu.load_from(&cpu);
+    gpu.run_pass(Pass::ScatterCells).unwrap();
+    gpu.run_pass(Pass::SortCells).unwrap();
+    cpu.run_pass(Pass::ScatterCells);
+    cpu.run_pass(Pass::SortCells);
+    assert_eq!(gpu.read::<u32>("sorted").unwrap(), cpu.sorted);
+    assert_eq!(gpu.read::<u32>("cell_cursor").unwrap(), cpu.cell_cursor);
+}
+
+#[test]
+fn sort_cells_orders_each_cell_by_id() {
+    let Some((cpu, gpu)) = both(Pass::SortCells, |c| {
+        // Reverse every cell so the sort has work to do.
+        for (k, &s) in c.cell_start.iter().enumerate() {
+            let s = s as usize;
+            c.sorted[s..s + c.cell_count[k] as usize].reverse();
+        }
+    }) else {
+        return;
+    };
+    assert_eq!(gpu.read::<u32>("sorted").unwrap(), cpu.sorted);
+}
+
+#[test]
+fn wall_state_matches() {
+    let Some((cpu, gpu)) = both(Pass::WallState, |_| {}) else {
+        return;
+    };
+    let g = gpu.read::<Particle>("particles").unwrap();
+    assert_close(
+        "particles",
+        &particle_floats(&g),
+        &particle_floats(&cpu.particles),
+        1e-4,
+    );
+}
+
+#[test]
+fn normalize_and_commit_density_match() {
+    let Some((cpu, gpu)) = both(Pass::NormalizeDensity, |c| c.control.step = 40) else {
+        return;
+    };
+    let g = gpu.read::<f32>("rho_scratch").unwrap();
+    assert!(cpu.rho_scratch.iter().any(|&r| r > 0.0));
+    assert_close("rho_scratch", &g, &cpu.rho_scratch, 1e-5);
+    let Some((cpu, gpu)) = both(Pass::CommitDensity, |c| {
+        c.control.step = 40;
+        c.run_pass(Pass::NormalizeDensity);
+    }) else {
+        return;
+    };
+    let g = gpu.read::<Particle>("particles").unwrap();
+    assert_close(
+        "particles",
+        &particle_floats(&g),
+        &particle_floats(&cpu.particles),
+        1e-5,
+    );
+}
+
+fn rate_floats(r: &[Rate]) -> Vec<f32> {
+    r.iter()
+        .flat_map(|r| [r.acc[0], r.acc[1], r.drho])
+        .collect()
+}
+
+#[test]
+fn momentum_matches() {
+    let Some((cpu, gpu)) = both(Pass::Momentum, |_| {}) else {
+        return;
+    };
+    let g = gpu.read::<Rate>("rates").unwrap();
+    assert_close("rates", &rate_floats(&g), &rate_floats(&cpu.rates), 1e-4);
+}
+
+#[test]
+fn continuity_matches() {
+    let Some((cpu, gpu)) = both(Pass::Continuity, |_| {}) else {
+        return;
+    };
+    let g = gpu.read::<Rate>("rates").unwrap();
+    assert_close("rates", &rate_floats(&g), &rate_floats(&cpu.rates), 1e-4);
+}
+
+#[test]
+fn time_step_reduction_matches() {
+    let Some((cpu, gpu)) = both(Pass::DtPartial, |_| {}) else {
+        return;
+    };
+    assert_close(
+        "dt_partials",
+        &gpu.read::<f32>("dt_partials").unwrap(),
+        &cpu.dt_partials,
+        1e-5,
+    );
+    let Some((cpu, gpu)) = both(Pass::DtFinal, |c| {
+        c.run_pass(Pass::DtPartial);
+        c.control.elapsed = 0.25;
+    }) else {
+        return;
+    };
+    let g = gpu.control().unwrap();
+    assert_eq!(g.step, cpu.control.step);
+    assert_close(
+        "control",
+        &[g.elapsed, g.dt, g.target],
+        &[cpu.control.elapsed, cpu.control.dt, cpu.control.target],
+        1e-5,
+    );
+    assert!(cpu.control.dt > 0.0 && cpu.control.dt < 1e-3);
+}
+
+#[test]
+fn time_step_lands_on_the_chunk_target() {
+    let Some((cpu, gpu)) = both(Pass::DtFinal, |c| {
+        c.run_pass(Pass::DtPartial);
+        c.control.elapsed = c.control.target - 1e-7;
+    }) else {
+        return;
+    };
+    let g = gpu.control().unwrap();
+    assert_eq!(g.elapsed, g.target);
+    assert_eq!(cpu.control.elapsed, cpu.control.target);
+    assert_close("dt", &[g.dt], &[cpu.control.dt], 1e-5);
+}
+
+#[test]
+fn kick_and_drift_match() {
+    for pass in [Pass::Kick, Pass::Drift] {
+        let Some((cpu, gpu)) = both(pass, |_| {}) else {
+            return;
+        };
+        let g = gpu.read::<Particle>("particles").unwrap();
+        assert_close(
+            pass.name(),
+            &particle_floats(&g),
+            &particle_floats(&cpu.particles),
+            1e-5,
+        );
+    }
+}

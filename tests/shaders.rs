@@ -1,0 +1,161 @@
+//! Layer 1: every WGSL file parses and validates with naga, shared structs match the Rust
+//! layout, and every entry point has a CPU twin of the same name.
+
+use std::mem::{offset_of, size_of};
+
+use naga::TypeInner;
+use sph3::gpu::shaders;
+use sph3::state::{Control, MaterialParams, Params, Particle, Rate};
+
+fn struct_layout(module: &naga::Module, name: &str) -> Option<(u32, Vec<(String, u32)>)> {
+    module.types.iter().find_map(|(_, ty)| {
+        if ty.name.as_deref() != Some(name) {
+            return None;
+        }
+        match &ty.inner {
+            TypeInner::Struct { members, span } => Some((
+                *span,
+                members
+                    .iter()
+                    .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                    .collect(),
+            )),
+            _ => None,
+        }
+    })
+}
+
+#[test]
+fn every_kernel_parses_and_validates() {
+    for &(stem, _, _) in shaders::KERNELS {
+        shaders::parse(stem).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn every_wgsl_file_is_listed() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_string();
+        if path.extension().is_some_and(|e| e == "wgsl") && stem != "common" {
+            assert!(
+                shaders::KERNELS.iter().any(|k| k.0 == stem),
+                "shaders/{stem}.wgsl is not in gpu::shaders::KERNELS"
+            );
+        }
+    }
+}
+
+#[test]
+fn shared_structs_match_rust_layout() {
+    let module = shaders::parse("momentum").unwrap();
+    let expect: Vec<(&str, usize, Vec<(&str, usize)>)> = vec![
+        (
+            "Particle",
+            size_of::<Particle>(),
+            vec![
+                ("pos", offset_of!(Particle, pos)),
+                ("vel", offset_of!(Particle, vel)),
+                ("rho", offset_of!(Particle, rho)),
+                ("p", offset_of!(Particle, p)),
+                ("mass", offset_of!(Particle, mass)),
+                ("phase", offset_of!(Particle, phase)),
+            ],
+        ),
+        (
+            "Rate",
+            size_of::<Rate>(),
+            vec![
+                ("acc", offset_of!(Rate, acc)),
+                ("drho", offset_of!(Rate, drho)),
+                ("_pad", offset_of!(Rate, _pad)),
+            ],
+        ),
+        (
+            "MaterialParams",
+            size_of::<MaterialParams>(),
+            vec![
+                ("rho0", offset_of!(MaterialParams, rho0)),
+                ("c0", offset_of!(MaterialParams, c0)),
+                ("stiffness", offset_of!(MaterialParams, stiffness)),
+                ("alpha", offset_of!(MaterialParams, alpha)),
+                ("delta", offset_of!(MaterialParams, delta)),
+            ],
+        ),
+        (
+            "Params",
+            size_of::<Params>(),
+            vec![
+                ("grid_origin", offset_of!(Params, grid_origin)),
+                ("cell_size", offset_of!(Params, cell_size)),
+                ("inv_cell_size", offset_of!(Params, inv_cell_size)),
+                ("grid_dim", offset_of!(Params, grid_dim)),
+                ("n_particles", offset_of!(Params, n_particles)),
+                ("n_cells", offset_of!(Params, n_cells)),
+                ("gravity", offset_of!(Params, gravity)),
+                ("h", offset_of!(Params, h)),
+                ("kernel_norm", offset_of!(Params, kernel_norm)),
+                ("cfl", offset_of!(Params, cfl)),
+                ("filter_interval", offset_of!(Params, filter_interval)),
+                ("n_partials", offset_of!(Params, n_partials)),
+                ("materials", offset_of!(Params, materials)),
+            ],
+        ),
+        (
+            "Control",
+            size_of::<Control>(),
+            vec![
+                ("elapsed", offset_of!(Control, elapsed)),
+                ("dt", offset_of!(Control, dt)),
+                ("target_time", offset_of!(Control, target)),
+                ("step", offset_of!(Control, step)),
+            ],
+        ),
+    ];
+    for (name, size, members) in expect {
+        let (span, wgsl) = struct_layout(&module, name).unwrap_or_else(|| panic!("no {name}"));
+        assert_eq!(span as usize, size, "size of {name}");
+        for (field, offset) in members {
+            let got = wgsl
+                .iter()
+                .find(|m| m.0 == field)
+                .unwrap_or_else(|| panic!("{name}.{field} missing in WGSL"));
+            assert_eq!(got.1 as usize, offset, "offset of {name}.{field}");
+        }
+    }
+}
+
+#[test]
+fn every_entry_point_has_a_cpu_twin_of_the_same_name() {
+    for &(stem, _, _) in shaders::KERNELS {
+        let module = shaders::parse(stem).unwrap();
+        let twin_path = format!("{}/src/cpu/{stem}.rs", env!("CARGO_MANIFEST_DIR"));
+        let twin = std::fs::read_to_string(&twin_path)
+            .unwrap_or_else(|_| panic!("shaders/{stem}.wgsl has no twin file src/cpu/{stem}.rs"));
+        for ep in shaders::entry_points(&module) {
+            assert!(
+                twin.contains(&format!("pub fn {ep}(")),
+                "entry point `{ep}` of shaders/{stem}.wgsl has no `pub fn {ep}` in src/cpu/{stem}.rs"
+            );
+        }
+    }
+}
+
+#[test]
+fn bindings_use_one_index_per_buffer_across_kernels() {
+    let mut seen: std::collections::HashMap<String, u32> = Default::default();
+    for &(stem, _, _) in shaders::KERNELS {
+        if stem == "scan" {
+            continue;
+        }
+        for b in shaders::bindings(&shaders::parse(stem).unwrap()) {
+            let prev = *seen.entry(b.name.clone()).or_insert(b.binding);
+            assert_eq!(
+                prev, b.binding,
+                "{stem}.wgsl binds `{}` at another index",
+                b.name
+            );
+        }
+    }
+}
