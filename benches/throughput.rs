@@ -1,1 +1,71 @@
-fn main() {}
+//! Throughput: moving particle-steps per second of the dam break at several sizes, on every
+//! backend this machine has. `cargo bench --bench throughput [-- SIZES...]`, sizes in moving
+//! particles (default 10000 40000 160000).
+
+use std::time::Instant;
+
+use sph3::{BackendChoice, Simulation};
+
+/// Dam break case at about `n` moving particles (spacing from the column area 2 a^2).
+fn scene(n: usize) -> sph3::Scene {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/dam_break.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let a = 0.05715f64;
+    let dx = (2.0 * a * a / n as f64).sqrt();
+    v["particle_spacing"] = serde_json::json!(dx);
+    sph3::parse_scene(&v.to_string(), path).unwrap()
+}
+
+fn measure(n: usize, backend: BackendChoice) -> Option<(usize, u64, f64, String)> {
+    let scene = scene(n);
+    let moving = scene.moving_count();
+    let mut sim = match Simulation::new(scene, backend) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("skipping {backend:?}: {e}");
+            return None;
+        }
+    };
+    // Warm up (pipelines, caches), then time a fixed stretch of simulated time.
+    sim.advance_to(0.002).unwrap();
+    let s0 = sim.steps().unwrap();
+    let t0 = Instant::now();
+    sim.advance_to(0.012).unwrap();
+    let steps = sim.steps().unwrap() - s0;
+    let wall = t0.elapsed().as_secs_f64();
+    Some((moving, steps, wall, sim.adapter()))
+}
+
+fn main() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // SAFETY: single-threaded here; only quiets the Vulkan loader.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
+    let sizes: Vec<usize> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let sizes = if sizes.is_empty() {
+        vec![10_000, 40_000, 160_000]
+    } else {
+        sizes
+    };
+    println!("| backend | adapter | moving particles | steps | wall s | M particle-steps/s |");
+    println!("|---|---|---|---|---|---|");
+    for backend in [BackendChoice::Gpu, BackendChoice::Cpu] {
+        for &n in &sizes {
+            if let Some((moving, steps, wall, adapter)) = measure(n, backend) {
+                let kind = if backend == BackendChoice::Gpu {
+                    "gpu"
+                } else {
+                    "cpu"
+                };
+                println!(
+                    "| {kind} | {adapter} | {moving} | {steps} | {wall:.2} | {:.2} |",
+                    moving as f64 * steps as f64 / wall / 1e6
+                );
+            }
+        }
+    }
+}

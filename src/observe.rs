@@ -106,15 +106,27 @@ pub fn probe(scene: &Scene, particles: &[Particle], q: Quantity, point: [f64; 2]
     if weight > 0.0 { sum / weight } else { f64::NAN }
 }
 
-/// Total mechanical energy (kinetic + gravitational) of the moving particles.
-pub fn mechanical_energy(scene: &Scene, particles: &[Particle]) -> f64 {
+/// Total energy of the moving particles: kinetic, gravitational, and the elastic energy the
+/// Tait equation stores, e(rho) = integral of p / rho^2 from rho0 (the quantity WCSPH
+/// conserves without dissipation).
+pub fn total_energy(scene: &Scene, particles: &[Particle]) -> f64 {
     particles
         .iter()
         .filter(|p| !is_wall(p.phase))
         .map(|p| {
             let m = p.mass as f64;
-            0.5 * m * speed2(p)
-                - m * (scene.gravity[0] * p.pos[0] as f64 + scene.gravity[1] * p.pos[1] as f64)
+            let kinetic = 0.5 * m * speed2(p);
+            let potential =
+                -m * (scene.gravity[0] * p.pos[0] as f64 + scene.gravity[1] * p.pos[1] as f64);
+            let elastic = scene
+                .material(p.phase)
+                .map(|mat| {
+                    let b = mat.rho0 * mat.c0 * mat.c0 / 7.0;
+                    let e = |rho: f64| b * (rho.powi(6) / (6.0 * mat.rho0.powi(7)) + 1.0 / rho);
+                    m * (e(p.rho as f64) - e(mat.rho0))
+                })
+                .unwrap_or(0.0);
+            kinetic + potential + elastic
         })
         .sum()
 }

@@ -50,7 +50,8 @@ fn every_wgsl_file_is_listed() {
 #[test]
 fn shared_structs_match_rust_layout() {
     let module = shaders::parse("momentum").unwrap();
-    let expect: Vec<(&str, usize, Vec<(&str, usize)>)> = vec![
+    type Layout = (&'static str, usize, Vec<(&'static str, usize)>);
+    let expect: Vec<Layout> = vec![
         (
             "Particle",
             size_of::<Particle>(),

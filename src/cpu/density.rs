@@ -66,7 +66,9 @@ pub fn continuity(
 }
 
 fn filter_due(params: &Params, control: &Control) -> bool {
-    params.filter_interval > 0 && control.step % params.filter_interval == 0 && !control.done()
+    params.filter_interval > 0
+        && control.step.is_multiple_of(params.filter_interval)
+        && !control.done()
 }
 
 /// Shepard-normalised summation density over the particle's own material into `rho_scratch`.

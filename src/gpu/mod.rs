@@ -117,40 +117,39 @@ fn layout_entry(binding: u32, access: Access) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// Fails with the field to change when a buffer of the scene exceeds the adapter's limits.
+pub fn check_limits(params: &Params, limits: &wgpu::Limits, adapter: &str) -> Result<()> {
+    let max_binding = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    for (name, elem, count) in buffer_plan(params) {
+        let bytes = elem * count;
+        if bytes > max_binding {
+            let (field, what) = if name.starts_with("cell") {
+                ("domain", format!("{count} grid cells of size 2h"))
+            } else {
+                ("bodies", format!("{count} particles"))
+            };
+            return Err(Error::Limits {
+                field: field.into(),
+                message: format!(
+                    "{what} need {:.1} MiB in the `{name}` buffer, more than the {:.1} MiB \
+                     adapter `{adapter}` allows per storage binding; use a coarser \
+                     particle_spacing or a smaller domain",
+                    bytes as f64 / 1048576.0,
+                    max_binding as f64 / 1048576.0,
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 impl GpuBackend {
     /// Uploads the scene to the device and builds every pipeline it needs.
     pub fn new(scene: &Scene, ctx: GpuContext) -> Result<Self> {
         let params = params_for(scene);
-        let limits = &ctx.limits;
-        let max_binding = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size);
-        for (name, elem, count) in buffer_plan(&params) {
-            let bytes = elem * count;
-            if bytes > max_binding {
-                let field = if name.starts_with("cell") {
-                    "domain"
-                } else {
-                    "bodies"
-                };
-                let what = if field == "domain" {
-                    format!("{count} grid cells of size 2h")
-                } else {
-                    format!("{count} particles")
-                };
-                return Err(Error::Limits {
-                    field: field.into(),
-                    message: format!(
-                        "{what} need {:.1} MiB in the `{name}` buffer, more than the {:.1} MiB \
-                         adapter `{}` allows per storage binding; use a coarser particle \
-                         spacing or a smaller domain",
-                        bytes as f64 / 1048576.0,
-                        max_binding as f64 / 1048576.0,
-                        ctx.info.name
-                    ),
-                });
-            }
-        }
+        check_limits(&params, &ctx.limits, &ctx.info.name)?;
         let device = &ctx.device;
         let usage = wgpu::BufferUsages::STORAGE
             | wgpu::BufferUsages::COPY_DST

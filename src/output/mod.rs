@@ -46,7 +46,8 @@ pub struct ObservablesCsv {
 }
 
 impl ObservablesCsv {
-    /// Creates the file with the header `t,<observer>...`.
+    /// Creates the file with the header `t,<observer>...`; names holding a comma (probes such as
+    /// `p@0.5,0.1`) are quoted as CSV requires.
     pub fn create(dir: &Path, names: &[&str]) -> Result<Self> {
         let path = dir.join("observables.csv");
         let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
@@ -54,9 +55,16 @@ impl ObservablesCsv {
             out: std::io::BufWriter::new(file),
             path,
         };
-        let header = std::iter::once("t")
-            .chain(names.iter().copied())
-            .collect::<Vec<_>>();
+        let quote = |n: &str| {
+            if n.contains([',', '"']) {
+                format!("\"{}\"", n.replace('"', "\"\""))
+            } else {
+                n.to_string()
+            }
+        };
+        let header: Vec<String> = std::iter::once("t".to_string())
+            .chain(names.iter().map(|n| quote(n)))
+            .collect();
         csv.line(&header.join(","))?;
         Ok(csv)
     }

@@ -1,0 +1,228 @@
+//! Layer 4: every case loads, malformed cases fail with the field and value named, and the CLI
+//! writes the outputs scripts read.
+
+mod common;
+
+use std::process::Command;
+
+use sph3::parse_scene;
+
+fn case_json(name: &str) -> serde_json::Value {
+    let path = format!("{}/cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The error message for the dam break case after `edit`.
+fn error_after(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v = case_json("dam_break");
+    edit(&mut v);
+    match parse_scene(&v.to_string(), "case.json") {
+        Ok(_) => panic!("accepted a malformed case"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn assert_mentions(msg: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(msg.contains(p), "`{msg}` does not mention `{p}`");
+    }
+}
+
+#[test]
+fn every_case_file_loads() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/cases");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let scene = sph3::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(scene.moving_count() > 0, "{}", path.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 2);
+}
+
+#[test]
+fn dam_break_case_is_the_martin_moyce_column() {
+    let s = sph3::load_scene(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/dam_break.json")).unwrap();
+    assert!(s.observers.iter().any(|o| o.name() == "front"));
+    let water: Vec<_> = s.particles[s.wall_count..].to_vec();
+    let width = water.iter().map(|p| p.pos[0]).fold(0.0, f32::max) + 0.5 * s.dx as f32;
+    let height = water.iter().map(|p| p.pos[1]).fold(0.0, f32::max) + 0.5 * s.dx as f32;
+    assert!(
+        (height / width - 2.0).abs() < 1e-3,
+        "n^2 = {}",
+        height / width
+    );
+}
+
+#[test]
+fn missing_field_is_named() {
+    let msg = error_after(|v| {
+        v.as_object_mut().unwrap().remove("particle_spacing");
+    });
+    assert_mentions(&msg, &["case.json", "particle_spacing", "missing"]);
+    let msg = error_after(|v| {
+        v["bodies"][0]["rectangle"]
+            .as_object_mut()
+            .unwrap()
+            .remove("max");
+    });
+    assert_mentions(&msg, &["bodies[0].rectangle", "max"]);
+}
+
+#[test]
+fn negative_spacing_is_rejected_with_its_value() {
+    let msg = error_after(|v| v["particle_spacing"] = serde_json::json!(-0.01));
+    assert_mentions(&msg, &["particle_spacing", "-0.01"]);
+}
+
+#[test]
+fn geometry_outside_the_domain_is_rejected() {
+    let msg = error_after(|v| v["bodies"][0]["rectangle"]["max"] = serde_json::json!([5.0, 0.1]));
+    assert_mentions(&msg, &["bodies[0]", "outside the domain", "5.0"]);
+    let msg = error_after(|v| v["walls"][0]["tank"]["max"] = serde_json::json!([0.4, 0.17]));
+    assert_mentions(&msg, &["walls[0]", "outside the domain"]);
+}
+
+#[test]
+fn unknown_material_is_named() {
+    let msg = error_after(|v| v["bodies"][0]["material"] = serde_json::json!("mud"));
+    assert_mentions(&msg, &["bodies[0].material", "mud", "water"]);
+    let msg = error_after(|v| v["observers"][0]["material"] = serde_json::json!("mud"));
+    assert_mentions(&msg, &["observers[0].material", "mud"]);
+}
+
+#[test]
+fn typos_and_bad_kinds_are_named() {
+    let msg = error_after(|v| v["run"]["end_tme"] = serde_json::json!(1.0));
+    assert_mentions(&msg, &["run", "end_tme"]);
+    let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("lava"));
+    assert_mentions(&msg, &["materials.water.kind", "lava"]);
+    let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("soil"));
+    assert_mentions(&msg, &["materials.water.kind", "soil", "not available"]);
+    let msg = error_after(|v| v["run"]["cfl"] = serde_json::json!(1.5));
+    assert_mentions(&msg, &["run.cfl", "1.5"]);
+    let msg = error_after(|v| v["observers"][1]["quantity"] = serde_json::json!("temperature"));
+    assert_mentions(&msg, &["observers[1].quantity", "temperature"]);
+    let msg = error_after(|v| v["smoothing_ratio"] = serde_json::json!(3.0));
+    assert_mentions(&msg, &["smoothing_ratio", "3"]);
+    let msg = error_after(|v| v["bodies"][0]["polygon"] = serde_json::json!([[0.0, 0.0]]));
+    assert_mentions(&msg, &["bodies[0]", "exactly one shape"]);
+}
+
+#[test]
+fn malformed_json_reports_line_and_column() {
+    let msg = match parse_scene("{ \"name\": \"x\", ", "broken.json") {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert_mentions(&msg, &["broken.json", "line 1"]);
+}
+
+#[test]
+fn more_particles_than_the_adapter_allows_is_a_clear_error() {
+    let scene =
+        sph3::load_scene(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/dam_break.json")).unwrap();
+    let params = sph3::params::params_for(&scene);
+    let limits = wgpu::Limits {
+        max_storage_buffer_binding_size: 64 * 1024,
+        ..wgpu::Limits::default()
+    };
+    let msg = sph3::gpu::check_limits(&params, &limits, "tiny")
+        .unwrap_err()
+        .to_string();
+    assert_mentions(&msg, &["bodies", "particles", "tiny", "particle_spacing"]);
+    assert!(sph3::gpu::check_limits(&params, &wgpu::Limits::default(), "big").is_ok());
+}
+
+#[test]
+fn run_writes_summary_observables_and_paraview_frames() {
+    let out = std::env::temp_dir().join(format!("sph3-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let status = Command::new(env!("CARGO_BIN_EXE_sph3"))
+        .args([
+            "run",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/cases/hydrostatic.json"),
+        ])
+        .args(["--backend", "cpu", "--end-time", "0.04", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let stderr = String::from_utf8_lossy(&status.stderr);
+    assert_mentions(&stderr, &["backend: cpu", "done:"]);
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "particles",
+        "wall_particles",
+        "steps",
+        "sim_time_s",
+        "wall_time_s",
+        "backend",
+        "adapter",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks `{key}`");
+    }
+    assert_eq!(summary["backend"], "cpu");
+    assert_eq!(summary["particles"], 800);
+    assert!((summary["sim_time_s"].as_f64().unwrap() - 0.04).abs() < 1e-9);
+
+    let csv = std::fs::read_to_string(out.join("observables.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,\"p@0.1,0.02\",\"p@0.1,0.05\",\"p@0.1,0.08\",kinetic_energy,max_speed"
+    );
+    assert_eq!(lines.count(), 3, "rows at t = 0, 0.02, 0.04");
+
+    let pvd = std::fs::read_to_string(out.join("hydrostatic.pvd")).unwrap();
+    assert!(pvd.contains("frames/hydrostatic_0000.vtu"));
+    let vtu = std::fs::read(out.join("frames/hydrostatic_0000.vtu")).unwrap();
+    check_vtu(&vtu, 800);
+    check_vtu(
+        &std::fs::read(out.join("walls.vtu")).unwrap(),
+        summary["wall_particles"].as_u64().unwrap() as usize,
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Checks the appended raw blocks of a .vtu against its declared offsets and sizes.
+fn check_vtu(bytes: &[u8], n: usize) {
+    let split = bytes.windows(2).position(|w| w == b">\n").unwrap();
+    let start = bytes
+        .windows(31)
+        .position(|w| w == b"<AppendedData encoding=\"raw\">\n_")
+        .unwrap()
+        + 31;
+    let header = String::from_utf8_lossy(&bytes[..start]);
+    assert!(split < start);
+    assert!(header.contains(&format!("NumberOfPoints=\"{n}\"")));
+    let mut offsets: Vec<(usize, usize)> = Vec::new(); // (offset, bytes per value x components)
+    for part in header.split("<DataArray").skip(1) {
+        let attr = |k: &str| {
+            let i = part.find(&format!("{k}=\"")).unwrap() + k.len() + 2;
+            part[i..].split('"').next().unwrap().to_string()
+        };
+        let size = match attr("type").as_str() {
+            "Float32" | "Int32" => 4,
+            "UInt8" => 1,
+            t => panic!("type {t}"),
+        };
+        let comps: usize = attr("NumberOfComponents").parse().unwrap();
+        offsets.push((attr("offset").parse().unwrap(), size * comps));
+    }
+    assert_eq!(offsets.len(), 4 + 1 + 3, "fields + points + cells");
+    for (off, width) in offsets {
+        let at = start + off;
+        let len = u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+        assert_eq!(len, width * n, "block at offset {off}");
+    }
+}
