@@ -20,6 +20,9 @@ fn scene(n: usize) -> sph3::Scene {
 fn measure(n: usize, backend: BackendChoice) -> Option<(usize, u64, f64, String)> {
     let scene = scene(n);
     let moving = scene.moving_count();
+    // About 100 steps at rest's CFL limit (the run steps a little more as the column moves).
+    let c0 = scene.materials.iter().flatten().map(|m| m.c0).fold(0.0, f64::max);
+    let stretch = 100.0 * scene.run.cfl * scene.h / c0;
     let mut sim = match Simulation::new(scene, backend) {
         Ok(s) => s,
         Err(e) => {
@@ -28,10 +31,10 @@ fn measure(n: usize, backend: BackendChoice) -> Option<(usize, u64, f64, String)
         }
     };
     // Warm up (pipelines, caches), then time a fixed stretch of simulated time.
-    sim.advance_to(0.002).unwrap();
+    sim.advance_to(0.2 * stretch).unwrap();
     let s0 = sim.steps().unwrap();
     let t0 = Instant::now();
-    sim.advance_to(0.012).unwrap();
+    sim.advance_to(1.2 * stretch).unwrap();
     let steps = sim.steps().unwrap() - s0;
     let wall = t0.elapsed().as_secs_f64();
     Some((moving, steps, wall, sim.adapter()))
