@@ -24,6 +24,9 @@ pub enum Error {
     /// The scene does not fit the adapter's limits.
     #[error("{field}: {message}")]
     Limits { field: String, message: String },
+    /// The run went unstable (non-finite state, or the time step collapsed).
+    #[error("unstable: {0}")]
+    Unstable(String),
     /// The GPU reported an error (validation, device loss, mapping).
     #[error("GPU error: {0}")]
     Gpu(String),

@@ -106,8 +106,8 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         let t = sim.time();
         if let Some((i, what)) = first_bad(&particles) {
             let steps = sim.steps()?;
-            return Err(Error::Gpu(format!(
-                "unstable: particle {i} has a non-finite {what} at t = {t:.6} s (step {steps}); \
+            return Err(Error::Unstable(format!(
+                "particle {i} has a non-finite {what} at t = {t:.6} s (step {steps}); \
                  the last good frame is on disk; lower run.cfl or refine the spacing"
             )));
         }

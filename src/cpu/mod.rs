@@ -10,7 +10,7 @@ pub mod timestep;
 pub mod walls;
 
 use crate::backend::Backend;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::params::{WORKGROUP, params_for};
 use crate::scene::Scene;
 use crate::schedule::{Pass, step_passes};
@@ -151,8 +151,25 @@ impl Backend for CpuBackend {
         self.control.elapsed = 0.0;
         self.control.dt = 0.0;
         self.control.target = duration as f32;
+        // As on the GPU: a thousand times the steps at rest's CFL limit means dt collapsed.
+        let c0 = self
+            .params
+            .materials
+            .iter()
+            .map(|m| m.c0)
+            .fold(0.0f32, f32::max);
+        let bound = (self.params.cfl * self.params.h / c0) as f64;
+        let max_steps = 1000 * ((duration / bound).ceil() as u64 + 1);
+        let mut taken = 0u64;
         while !self.control.done() {
             self.step();
+            taken += 1;
+            if taken > max_steps {
+                return Err(Error::Unstable(format!(
+                    "the time step collapsed: {taken} steps covered only {} of {duration} s",
+                    self.control.elapsed
+                )));
+            }
         }
         Ok(())
     }

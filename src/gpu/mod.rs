@@ -473,8 +473,8 @@ impl Backend for GpuBackend {
                 return Ok(());
             }
             if taken > max_steps {
-                return Err(Error::Gpu(format!(
-                    "time step collapsed: {taken} steps covered only {} of {duration} s",
+                return Err(Error::Unstable(format!(
+                    "the time step collapsed: {taken} steps covered only {} of {duration} s",
                     c.elapsed
                 )));
             }
