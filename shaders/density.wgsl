@@ -30,48 +30,35 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     let hydro_coef = mat.rho0 / (mat.c0 * mat.c0);
     var drho = 0.0;
     let c = cell_coords(pi.pos);
-    let dim = vec2<i32>(params.grid_dim);
-    for (var dy = -1; dy <= 1; dy++) {
-        let cy = c.y + dy;
-        if (cy < 0 || cy >= dim.y) {
-            continue;
-        }
-        for (var dx = -1; dx <= 1; dx++) {
-            let cx = c.x + dx;
-            if (cx < 0 || cx >= dim.x) {
+    for (var n = 0u; n < 9u; n++) {
+        let range = neighbour_cell(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let j = sorted[k];
+            if (j == i) {
                 continue;
             }
-            let cell = cell_id(vec2<i32>(cx, cy));
-            let start = cell_start[cell];
-            let end = start + cell_count[cell];
-            for (var k = start; k < end; k++) {
-                let j = sorted[k];
-                if (j == i) {
-                    continue;
-                }
-                let pj = particles[j];
-                let wall_j = is_wall(pj.phase);
-                if (!wall_j && pj.phase != pi.phase) {
-                    continue;
-                }
-                let r = pi.pos - pj.pos;
-                let r2 = dot(r, r);
-                if (r2 >= support2 || r2 == 0.0) {
-                    continue;
-                }
-                let rr = sqrt(r2);
-                let grad = r * (kernel_dw(rr, h, params.kernel_norm) / rr);
-                let vol_j = pj.mass / pj.rho;
-                // Walls are at rest.
-                var vj = pj.vel;
-                if (wall_j) {
-                    vj = vec2<f32>(0.0);
-                }
-                drho += pi.rho * vol_j * dot(pi.vel - vj, grad);
-                if (!wall_j && mat.delta > 0.0) {
-                    let psi = (pj.rho - pi.rho) + hydro_coef * dot(params.gravity, r);
-                    drho += delta_coef * psi * (-dot(r, grad)) / (r2 + eps) * vol_j;
-                }
+            let pj = particles[j];
+            let wall_j = is_wall(pj.phase);
+            if (!wall_j && pj.phase != pi.phase) {
+                continue;
+            }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= support2 || r2 == 0.0) {
+                continue;
+            }
+            let rr = sqrt(r2);
+            let grad = r * (kernel_dw(rr, h, params.kernel_norm) / rr);
+            let vol_j = pj.mass / pj.rho;
+            // Walls are at rest.
+            var vj = pj.vel;
+            if (wall_j) {
+                vj = vec2<f32>(0.0);
+            }
+            drho += pi.rho * vol_j * dot(pi.vel - vj, grad);
+            if (!wall_j && mat.delta > 0.0) {
+                let psi = (pj.rho - pi.rho) + hydro_coef * dot(params.gravity, r);
+                drho += delta_coef * psi * (-dot(r, grad)) / (r2 + eps) * vol_j;
             }
         }
     }
@@ -98,34 +85,21 @@ fn normalize_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num
     var num = 0.0;
     var den = 0.0;
     let c = cell_coords(pi.pos);
-    let dim = vec2<i32>(params.grid_dim);
-    for (var dy = -1; dy <= 1; dy++) {
-        let cy = c.y + dy;
-        if (cy < 0 || cy >= dim.y) {
-            continue;
-        }
-        for (var dx = -1; dx <= 1; dx++) {
-            let cx = c.x + dx;
-            if (cx < 0 || cx >= dim.x) {
+    for (var n = 0u; n < 9u; n++) {
+        let range = neighbour_cell(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let pj = particles[sorted[k]];
+            if (pj.phase != pi.phase) {
                 continue;
             }
-            let cell = cell_id(vec2<i32>(cx, cy));
-            let start = cell_start[cell];
-            let end = start + cell_count[cell];
-            for (var k = start; k < end; k++) {
-                let pj = particles[sorted[k]];
-                if (pj.phase != pi.phase) {
-                    continue;
-                }
-                let r = pi.pos - pj.pos;
-                let r2 = dot(r, r);
-                if (r2 >= support2) {
-                    continue;
-                }
-                let w = kernel_w(sqrt(r2), h, params.kernel_norm);
-                num += pj.mass * w;
-                den += pj.mass / pj.rho * w;
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= support2) {
+                continue;
             }
+            let w = kernel_w(sqrt(r2), h, params.kernel_norm);
+            num += pj.mass * w;
+            den += pj.mass / pj.rho * w;
         }
     }
     rho_scratch[i] = num / den;

@@ -27,48 +27,35 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
     let p_over_rho2_i = pi.p / (pi.rho * pi.rho);
     var acc = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
-    let dim = vec2<i32>(params.grid_dim);
-    for (var dy = -1; dy <= 1; dy++) {
-        let cy = c.y + dy;
-        if (cy < 0 || cy >= dim.y) {
-            continue;
-        }
-        for (var dx = -1; dx <= 1; dx++) {
-            let cx = c.x + dx;
-            if (cx < 0 || cx >= dim.x) {
+    for (var n = 0u; n < 9u; n++) {
+        let range = neighbour_cell(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let j = sorted[k];
+            if (j == i) {
                 continue;
             }
-            let cell = cell_id(vec2<i32>(cx, cy));
-            let start = cell_start[cell];
-            let end = start + cell_count[cell];
-            for (var k = start; k < end; k++) {
-                let j = sorted[k];
-                if (j == i) {
-                    continue;
-                }
-                let pj = particles[j];
-                if (!is_wall(pj.phase) && pj.phase != pi.phase) {
-                    continue;
-                }
-                let r = pi.pos - pj.pos;
-                let r2 = dot(r, r);
-                if (r2 >= support2 || r2 == 0.0) {
-                    continue;
-                }
-                let rr = sqrt(r2);
-                let grad = r * (kernel_dw(rr, h, params.kernel_norm) / rr);
-                // Artificial viscosity (no-slip walls carry the mirrored velocity).
-                var visc = 0.0;
-                if (pj.phase != WALL_FREE_SLIP) {
-                    let vr = dot(pi.vel - pj.vel, r);
-                    if (vr < 0.0) {
-                        let mu = h * vr / (r2 + eps);
-                        visc = -mat.alpha * mat.c0 * mu / (0.5 * (pi.rho + pj.rho));
-                    }
-                }
-                let p_over_rho2_j = pj.p / (pj.rho * pj.rho);
-                acc -= pj.mass * (p_over_rho2_i + p_over_rho2_j + visc) * grad;
+            let pj = particles[j];
+            if (!is_wall(pj.phase) && pj.phase != pi.phase) {
+                continue;
             }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= support2 || r2 == 0.0) {
+                continue;
+            }
+            let rr = sqrt(r2);
+            let grad = r * (kernel_dw(rr, h, params.kernel_norm) / rr);
+            // Artificial viscosity (no-slip walls carry the mirrored velocity).
+            var visc = 0.0;
+            if (pj.phase != WALL_FREE_SLIP) {
+                let vr = dot(pi.vel - pj.vel, r);
+                if (vr < 0.0) {
+                    let mu = h * vr / (r2 + eps);
+                    visc = -mat.alpha * mat.c0 * mu / (0.5 * (pi.rho + pj.rho));
+                }
+            }
+            let p_over_rho2_j = pj.p / (pj.rho * pj.rho);
+            acc -= pj.mass * (p_over_rho2_i + p_over_rho2_j + visc) * grad;
         }
     }
     rates[i].acc = acc + g;

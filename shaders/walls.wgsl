@@ -30,37 +30,24 @@ fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     var sum_rho_r = vec2<f32>(0.0);
     var sum_vw = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
-    let dim = vec2<i32>(params.grid_dim);
-    for (var dy = -1; dy <= 1; dy++) {
-        let cy = c.y + dy;
-        if (cy < 0 || cy >= dim.y) {
-            continue;
-        }
-        for (var dx = -1; dx <= 1; dx++) {
-            let cx = c.x + dx;
-            if (cx < 0 || cx >= dim.x) {
+    for (var n = 0u; n < 9u; n++) {
+        let range = neighbour_cell(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let j = sorted[k];
+            let pj = particles[j];
+            if (!is_fluid(pj.phase)) {
                 continue;
             }
-            let cell = cell_id(vec2<i32>(cx, cy));
-            let start = cell_start[cell];
-            let end = start + cell_count[cell];
-            for (var k = start; k < end; k++) {
-                let j = sorted[k];
-                let pj = particles[j];
-                if (!is_fluid(pj.phase)) {
-                    continue;
-                }
-                let r = pi.pos - pj.pos;
-                let r2 = dot(r, r);
-                if (r2 >= support2) {
-                    continue;
-                }
-                let w = kernel_w(sqrt(r2), h, params.kernel_norm);
-                sum_w += w;
-                sum_pw += pj.p * w;
-                sum_rho_r += pj.rho * w * r;
-                sum_vw += pj.vel * w;
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= support2) {
+                continue;
             }
+            let w = kernel_w(sqrt(r2), h, params.kernel_norm);
+            sum_w += w;
+            sum_pw += pj.p * w;
+            sum_rho_r += pj.rho * w * r;
+            sum_vw += pj.vel * w;
         }
     }
     var p = 0.0;

@@ -1,4 +1,5 @@
-//! SPH kernel, equation of state and grid helpers: the CPU twin of `shaders/common.wgsl`.
+//! SPH kernel, equation of state and grid helpers: the CPU twin of `shaders/common.wgsl` and
+//! `shaders/neighbours.wgsl`.
 //!
 //! Same f32 arithmetic in the same order as the WGSL functions, so both backends agree to
 //! rounding.
@@ -31,6 +32,12 @@ pub fn kernel_dw(r: f32, h: f32, norm: f32) -> f32 {
         return norm / h * (-0.75 * t * t);
     }
     0.0
+}
+
+/// Dot product in the order WGSL's `dot` is twinned with.
+#[inline]
+pub fn dot(a: [f32; 2], b: [f32; 2]) -> f32 {
+    a[0] * b[0] + a[1] * b[1]
 }
 
 /// 2D normalisation of the cubic B-spline, 10 / (7 pi h^2).

@@ -38,7 +38,8 @@ fn every_wgsl_file_is_listed() {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
         let stem = path.file_stem().unwrap().to_str().unwrap().to_string();
-        if path.extension().is_some_and(|e| e == "wgsl") && stem != "common" {
+        if path.extension().is_some_and(|e| e == "wgsl") && stem != "common" && stem != "neighbours"
+        {
             assert!(
                 shaders::KERNELS.iter().any(|k| k.0 == stem),
                 "shaders/{stem}.wgsl is not in gpu::shaders::KERNELS"

@@ -3,13 +3,8 @@
 
 use rayon::prelude::*;
 
-use crate::kernel::{eos_pressure, for_neighbours, kernel_dw, kernel_w};
+use crate::kernel::{dot, eos_pressure, for_neighbours, kernel_dw, kernel_w};
 use crate::state::{Control, Params, Particle, Rate, is_wall};
-
-#[inline]
-fn dot(a: [f32; 2], b: [f32; 2]) -> f32 {
-    a[0] * b[0] + a[1] * b[1]
-}
 
 /// Density rate from the kicked velocities, with hydrostatically corrected delta-SPH diffusion.
 pub fn continuity(

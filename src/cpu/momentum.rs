@@ -2,13 +2,8 @@
 
 use rayon::prelude::*;
 
-use crate::kernel::{for_neighbours, kernel_dw};
+use crate::kernel::{dot, for_neighbours, kernel_dw};
 use crate::state::{Control, Params, Particle, Rate, WALL_FREE_SLIP, is_wall};
-
-#[inline]
-fn dot(a: [f32; 2], b: [f32; 2]) -> f32 {
-    a[0] * b[0] + a[1] * b[1]
-}
 
 /// Acceleration of every moving particle.
 pub fn momentum(

@@ -6,26 +6,56 @@ use naga::{AddressSpace, StorageAccess};
 /// Shared declarations, prepended to every kernel file except `scan.wgsl`.
 pub const COMMON: &str = include_str!("../../shaders/common.wgsl");
 
-/// Every kernel file: (file stem, source, prepend common.wgsl).
-pub const KERNELS: &[(&str, &str, bool)] = &[
-    ("hash", include_str!("../../shaders/hash.wgsl"), true),
-    ("scan", include_str!("../../shaders/scan.wgsl"), false),
-    ("walls", include_str!("../../shaders/walls.wgsl"), true),
-    ("density", include_str!("../../shaders/density.wgsl"), true),
+/// Neighbour-cell helper, prepended after `COMMON` to the kernels that loop over neighbours.
+pub const NEIGHBOURS: &str = include_str!("../../shaders/neighbours.wgsl");
+
+/// What a kernel file is assembled with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Prelude {
+    /// The file stands alone.
+    None,
+    /// `common.wgsl` first.
+    Common,
+    /// `common.wgsl` and `neighbours.wgsl` first.
+    Neighbours,
+}
+
+/// Every kernel file: (file stem, source, prelude).
+pub const KERNELS: &[(&str, &str, Prelude)] = &[
+    (
+        "hash",
+        include_str!("../../shaders/hash.wgsl"),
+        Prelude::Common,
+    ),
+    (
+        "scan",
+        include_str!("../../shaders/scan.wgsl"),
+        Prelude::None,
+    ),
+    (
+        "walls",
+        include_str!("../../shaders/walls.wgsl"),
+        Prelude::Neighbours,
+    ),
+    (
+        "density",
+        include_str!("../../shaders/density.wgsl"),
+        Prelude::Neighbours,
+    ),
     (
         "momentum",
         include_str!("../../shaders/momentum.wgsl"),
-        true,
+        Prelude::Neighbours,
     ),
     (
         "timestep",
         include_str!("../../shaders/timestep.wgsl"),
-        true,
+        Prelude::Common,
     ),
     (
         "integrate",
         include_str!("../../shaders/integrate.wgsl"),
-        true,
+        Prelude::Common,
     ),
 ];
 
@@ -34,12 +64,10 @@ pub fn source(stem: &str) -> Option<String> {
     KERNELS
         .iter()
         .find(|k| k.0 == stem)
-        .map(|&(_, src, common)| {
-            if common {
-                format!("{COMMON}\n{src}")
-            } else {
-                src.to_string()
-            }
+        .map(|&(_, src, prelude)| match prelude {
+            Prelude::None => src.to_string(),
+            Prelude::Common => format!("{COMMON}\n{src}"),
+            Prelude::Neighbours => format!("{COMMON}\n{NEIGHBOURS}\n{src}"),
         })
 }
 
