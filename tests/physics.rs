@@ -311,11 +311,11 @@ fn hydrostatic_tank_holds_on_gpu() {
 }
 
 /// VALIDATION.md §2: max speed <= 1e-3 sqrt(gH) at the end and pressure within 3 % near walls
-/// and surface. Not met yet: spurious velocities of about 7e-3 sqrt(gH) remain as the square
-/// lattice rearranges, and their acoustic noise reaches 5 % of rho0 g H at single particles;
+/// and surface. Not met yet: spurious velocities of about 1.6e-3 sqrt(gH) remain as the square
+/// lattice rearranges, and single particles carry up to 4.6 % of rho0 g H pressure noise;
 /// run with `--ignored`.
 #[test]
-#[ignore = "spurious velocities of about 7e-3 sqrt(gH) remain (open in issue 2)"]
+#[ignore = "spurious velocities of about 1.6e-3 sqrt(gH) remain (open in issue 2)"]
 fn hydrostatic_tank_comes_to_rest() {
     let (_, run) = tank(BackendChoice::Cpu);
     let last = &run.samples.last().unwrap().1;
