@@ -21,13 +21,7 @@ fn measure(n: usize, backend: BackendChoice) -> Option<(usize, u64, f64, String)
     let scene = scene(n);
     let moving = scene.moving_count();
     // About 100 steps at rest's CFL limit (the run steps a little more as the column moves).
-    let c0 = scene
-        .materials
-        .iter()
-        .flatten()
-        .map(|m| m.c0)
-        .fold(0.0, f64::max);
-    let stretch = 100.0 * scene.run.cfl * scene.h / c0;
+    let stretch = 100.0 * scene.rest_dt_bound();
     let mut sim = match Simulation::new(scene, backend) {
         Ok(s) => s,
         Err(e) => {

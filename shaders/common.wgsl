@@ -55,6 +55,12 @@ struct Control {
     step: u32,
 }
 
+// True once the host chunk's target time is reached: passes then return at once. Every kernel
+// file that includes this one binds `control`. Twin: `Control::done`.
+fn chunk_done() -> bool {
+    return control.elapsed >= control.target_time;
+}
+
 fn is_wall(phase: u32) -> bool {
     return phase >= WALL_FREE_SLIP;
 }

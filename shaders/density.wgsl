@@ -67,7 +67,7 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
 
 fn filter_due() -> bool {
     return params.filter_interval > 0u && control.step % params.filter_interval == 0u
-        && control.elapsed < control.target_time;
+        && !chunk_done();
 }
 
 @compute @workgroup_size(64)

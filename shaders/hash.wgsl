@@ -11,14 +11,10 @@
 @group(0) @binding(6) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(7) var<storage, read_write> sorted: array<u32>;
 
-fn done() -> bool {
-    return control.elapsed >= control.target_time;
-}
-
 @compute @workgroup_size(64)
 fn clear_cells(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let c = flat_index(gid, nwg);
-    if (c >= params.n_cells || done()) {
+    if (c >= params.n_cells || chunk_done()) {
         return;
     }
     atomicStore(&cell_count[c], 0u);
@@ -27,7 +23,7 @@ fn clear_cells(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
 @compute @workgroup_size(64)
 fn count_cells(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = flat_index(gid, nwg);
-    if (i >= params.n_particles || done()) {
+    if (i >= params.n_particles || chunk_done()) {
         return;
     }
     let c = cell_id(cell_coords(particles[i].pos));
@@ -39,7 +35,7 @@ fn count_cells(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
 @compute @workgroup_size(64)
 fn scatter_cells(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = flat_index(gid, nwg);
-    if (i >= params.n_particles || done()) {
+    if (i >= params.n_particles || chunk_done()) {
         return;
     }
     let slot = atomicAdd(&cell_cursor[particle_cell[i]], 1u);
@@ -50,7 +46,7 @@ fn scatter_cells(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wor
 @compute @workgroup_size(64)
 fn sort_cells(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let c = flat_index(gid, nwg);
-    if (c >= params.n_cells || done()) {
+    if (c >= params.n_cells || chunk_done()) {
         return;
     }
     let start = cell_start[c];

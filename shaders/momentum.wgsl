@@ -12,7 +12,7 @@
 @compute @workgroup_size(64)
 fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = flat_index(gid, nwg);
-    if (i >= params.n_particles || control.elapsed >= control.target_time) {
+    if (i >= params.n_particles || chunk_done()) {
         return;
     }
     let pi = particles[i];

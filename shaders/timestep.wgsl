@@ -69,7 +69,7 @@ fn dt_final(@builtin(local_invocation_index) lid: u32) {
         if (step_dt >= BIG) {
             step_dt = params.cfl * params.h / params.materials[0].c0;
         }
-        if (control.elapsed >= control.target_time) {
+        if (chunk_done()) {
             step_dt = 0.0;
         } else {
             let remaining = control.target_time - control.elapsed;

@@ -3,6 +3,12 @@
 use crate::error::Result;
 use crate::state::Particle;
 
+/// Most steps an advance of `duration` may take before the step is deemed collapsed: a thousand
+/// times the count at the rest CFL limit `dt_bound`.
+pub fn step_limit(duration: f64, dt_bound: f64) -> u64 {
+    1000 * ((duration / dt_bound).ceil() as u64 + 1)
+}
+
 /// A simulation backend holding the particle state.
 pub trait Backend {
     /// `gpu` or `cpu`.

@@ -285,6 +285,17 @@ impl Scene {
         out
     }
 
+    /// Longest possible step: the CFL limit at rest, cfl h / max c0 (no step exceeds it).
+    pub fn rest_dt_bound(&self) -> f64 {
+        let c0 = self
+            .materials
+            .iter()
+            .flatten()
+            .map(|m| m.c0)
+            .fold(0.0, f64::max);
+        self.run.cfl * self.h / c0.max(1e-30)
+    }
+
     /// The material in a slot, if the scene has it.
     pub fn material(&self, slot: u32) -> Option<&Material> {
         self.materials.get(slot as usize).and_then(|m| m.as_ref())

@@ -24,6 +24,31 @@ const MM_1125: [(f64, f64); 5] = [
     (2.950, 3.728),
 ];
 
+/// Total energy (kinetic + potential + Tait elastic) never grows between samples by more than
+/// 0.1 % of m g `length`, m the moving mass.
+fn assert_energy_never_grows(scene: &Scene, samples: &[(f64, Vec<Particle>)], length: f64) {
+    let mass: f64 = samples[0]
+        .1
+        .iter()
+        .filter(|p| !is_wall(p.phase))
+        .map(|p| p.mass as f64)
+        .sum();
+    let tol = 1e-3 * mass * 9.81 * length;
+    let energies: Vec<f64> = samples
+        .iter()
+        .map(|(_, p)| total_energy(scene, p))
+        .collect();
+    for k in 1..energies.len() {
+        assert!(
+            energies[k] <= energies[k - 1] + tol,
+            "energy grew at sample {k} (t = {}): {} -> {}",
+            samples[k].0,
+            energies[k - 1],
+            energies[k]
+        );
+    }
+}
+
 /// Runs `scene` on a backend, sampling every `every` seconds up to `end`.
 fn run(scene: &Scene, backend: BackendChoice, end: f64, every: f64) -> Vec<(f64, Vec<Particle>)> {
     let mut sim = Simulation::new(scene.clone(), backend).unwrap();
@@ -102,26 +127,7 @@ fn check_dam_break(scene: &Scene, run: &DamRun) {
         }
     }
     // Energy: kinetic + potential + elastic never grows (tolerance 0.1 % of m g a).
-    let mass: f64 = run.samples[0]
-        .1
-        .iter()
-        .filter(|p| !is_wall(p.phase))
-        .map(|p| p.mass as f64)
-        .sum();
-    let tol = 1e-3 * mass * 9.81 * A;
-    let energies: Vec<f64> = run
-        .samples
-        .iter()
-        .map(|(_, p)| total_energy(scene, p))
-        .collect();
-    for k in 1..energies.len() {
-        assert!(
-            energies[k] <= energies[k - 1] + tol,
-            "energy grew at sample {k}: {} -> {}",
-            energies[k - 1],
-            energies[k]
-        );
-    }
+    assert_energy_never_grows(scene, &run.samples, A);
     // The surge advances and stays ahead of (never far behind) the experiment.
     for (t, e) in front_errors(run) {
         assert!(
@@ -238,22 +244,7 @@ fn check_tank(scene: &Scene, run: &TankRun) {
     let ke: Vec<f64> = run.samples.iter().map(|(_, p)| kinetic(p)).collect();
     let peak = ke.iter().copied().fold(0.0, f64::max);
     assert!(*ke.last().unwrap() < peak, "kinetic energy {ke:?}");
-    let mass: f64 = last
-        .iter()
-        .filter(|p| !is_wall(p.phase))
-        .map(|p| p.mass as f64)
-        .sum();
-    let energies: Vec<f64> = run
-        .samples
-        .iter()
-        .map(|(_, p)| total_energy(scene, p))
-        .collect();
-    for k in 1..energies.len() {
-        assert!(
-            energies[k] <= energies[k - 1] + 1e-3 * mass * 9.81 * H,
-            "energy grew at sample {k}: {energies:?}"
-        );
-    }
+    assert_energy_never_grows(scene, &run.samples, H);
     // No particle leaves the tank; the free surface stays within half a spacing.
     let top0 = run.samples[0]
         .1

@@ -9,7 +9,7 @@ pub mod scan;
 pub mod timestep;
 pub mod walls;
 
-use crate::backend::Backend;
+use crate::backend::{Backend, step_limit};
 use crate::error::{Error, Result};
 use crate::params::{WORKGROUP, params_for};
 use crate::scene::Scene;
@@ -30,6 +30,7 @@ pub struct CpuBackend {
     pub rho_scratch: Vec<f32>,
     pub dt_partials: Vec<f32>,
     passes: Vec<Pass>,
+    dt_bound: f64,
 }
 
 impl CpuBackend {
@@ -51,6 +52,7 @@ impl CpuBackend {
             rho_scratch: vec![0.0; n],
             dt_partials: vec![0.0; n.div_ceil(WORKGROUP as usize).max(1)],
             passes: step_passes(scene),
+            dt_bound: scene.rest_dt_bound(),
         }
     }
 
@@ -151,15 +153,7 @@ impl Backend for CpuBackend {
         self.control.elapsed = 0.0;
         self.control.dt = 0.0;
         self.control.target = duration as f32;
-        // As on the GPU: a thousand times the steps at rest's CFL limit means dt collapsed.
-        let c0 = self
-            .params
-            .materials
-            .iter()
-            .map(|m| m.c0)
-            .fold(0.0f32, f32::max);
-        let bound = (self.params.cfl * self.params.h / c0) as f64;
-        let max_steps = 1000 * ((duration / bound).ceil() as u64 + 1);
+        let max_steps = step_limit(duration, self.dt_bound);
         let mut taken = 0u64;
         while !self.control.done() {
             self.step();

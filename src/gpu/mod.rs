@@ -10,7 +10,7 @@ use wgpu::util::DeviceExt;
 
 pub use context::GpuContext;
 
-use crate::backend::Backend;
+use crate::backend::{Backend, step_limit};
 use crate::cpu::CpuBackend;
 use crate::cpu::scan::{SCAN_BLOCK, scan_levels};
 use crate::error::{Error, Result};
@@ -85,7 +85,7 @@ fn entry(pass: Pass) -> (&'static str, &'static str, Over) {
         Pass::Kick => ("integrate", "kick", Over::Particles),
         Pass::Continuity => ("density", "continuity", Over::Particles),
         Pass::Drift => ("integrate", "drift", Over::Particles),
-        Pass::ScanCells => ("scan", "scan_blocks", Over::Cells),
+        Pass::ScanCells => unreachable!("the scan is recorded by encode_scan"),
     }
 }
 
@@ -235,12 +235,6 @@ impl GpuBackend {
             bind_groups.insert(stem, bg);
         }
 
-        let c0_max = scene
-            .materials
-            .iter()
-            .flatten()
-            .map(|m| m.c0)
-            .fold(0.0, f64::max);
         let gpu = GpuBackend {
             params,
             buffers,
@@ -249,7 +243,7 @@ impl GpuBackend {
             scan,
             passes: step_passes(scene),
             step: 0,
-            dt_bound: scene.run.cfl * scene.h / c0_max.max(1e-30),
+            dt_bound: scene.rest_dt_bound(),
             dt_mean: None,
             ctx,
         };
@@ -455,7 +449,7 @@ impl Backend for GpuBackend {
             Some(dt) => (duration / dt * 1.02).ceil() as u64 + 1,
             None => (duration / self.dt_bound).ceil() as u64,
         };
-        let max_steps = 1000 * ((duration / self.dt_bound).ceil() as u64 + 1);
+        let max_steps = step_limit(duration, self.dt_bound);
         loop {
             let mut left = estimate.max(1);
             while left > 0 {
