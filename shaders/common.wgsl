@@ -2,6 +2,9 @@
 // Rust twins: src/state.rs (structs) and src/kernel.rs (functions).
 
 const WG: u32 = 64u;
+const WATER: u32 = 0u;
+const SOIL: u32 = 1u;
+const AIR: u32 = 2u;
 const WALL_FREE_SLIP: u32 = 3u;
 const WALL_NO_SLIP: u32 = 4u;
 const KERNEL_WENDLAND_C2: u32 = 1u;
@@ -12,6 +15,7 @@ const BAD_VELOCITY: u32 = 2u;
 const BAD_DENSITY: u32 = 3u;
 const BAD_PRESSURE: u32 = 4u;
 const BAD_OUTSIDE: u32 = 5u;
+const BAD_STRESS: u32 = 6u;
 
 struct Particle {
     pos: vec2<f32>,
@@ -34,9 +38,28 @@ struct MaterialParams {
     stiffness: f32,
     alpha: f32,
     delta: f32,
+    bulk: f32,
+    shear: f32,
+    alpha_phi: f32,
+    k_c: f32,
+    alpha_psi: f32,
+    art_stress: f32,
+    inv_w_dx: f32,
+    damping: f32,
     _pad0: f32,
     _pad1: f32,
     _pad2: f32,
+}
+
+// Soil stress state (tension positive, Pa); on walls the stress and no-slip velocity
+// extrapolated from the soil. Twin: state::Soil.
+struct Soil {
+    stress: vec4<f32>, // xx, yy, xy, zz
+    art: vec3<f32>,    // artificial stress R / rho^2: xx, yy, xy
+    plastic_strain: f32,
+    wall_vel: vec2<f32>, // walls: mirrored soil velocity
+    shear_rate: f32,
+    _pad: f32,
 }
 
 struct Params {

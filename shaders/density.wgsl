@@ -123,5 +123,8 @@ fn commit_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     }
     let rho = rho_scratch[i];
     particles[i].rho = rho;
-    particles[i].p = eos_pressure(rho, params.materials[phase]);
+    // Soil's pressure is its mean stress, not a function of density.
+    if (phase != SOIL) {
+        particles[i].p = eos_pressure(rho, params.materials[phase]);
+    }
 }

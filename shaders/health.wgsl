@@ -1,5 +1,6 @@
-// Health of the state at a check interval, never per step: total energy, top speed and the
-// lowest-indexed bad particle (non-finite state or outside the domain). Each workgroup reduces
+// Health of the state at a check interval, never per step: total energy (kinetic, potential,
+// elastic: Tait for fluids, strain energy for soil), top speed and the lowest-indexed bad
+// particle (non-finite state or stress, or outside the domain). Each workgroup reduces
 // its particles to a partial; one workgroup reduces the partials into `health`, the only thing
 // the host reads (16 bytes).
 
@@ -8,6 +9,7 @@
 @group(0) @binding(2) var<storage, read> particles: array<Particle>;
 @group(0) @binding(11) var<storage, read_write> health_partials: array<Health>;
 @group(0) @binding(12) var<storage, read_write> health: Health;
+@group(0) @binding(13) var<storage, read> soil: array<Soil>;
 
 var<workgroup> energy_sum: array<f32, 64>;
 var<workgroup> speed_max: array<f32, 64>;
@@ -27,6 +29,16 @@ fn tait_energy(rho: f32, m: MaterialParams) -> f32 {
     return m.stiffness / m.rho0 * d * d * poly / (6.0 * x);
 }
 
+// Elastic strain energy per unit mass of a soil stress, (p^2 / (2 K) + J2 / (2 G)) / rho.
+fn soil_energy(s: vec4<f32>, rho: f32, m: MaterialParams) -> f32 {
+    let mean = (s.x + s.y + s.w) / 3.0;
+    let dx = s.x - mean;
+    let dy = s.y - mean;
+    let dz = s.w - mean;
+    let j2 = 0.5 * (dx * dx + dy * dy + dz * dz) + s.z * s.z;
+    return (mean * mean / (2.0 * m.bulk) + j2 / (2.0 * m.shear)) / rho;
+}
+
 // 8 * i + what is wrong with particle i, or HEALTHY.
 fn particle_bad(i: u32, p: Particle) -> u32 {
     var code = 0u;
@@ -40,6 +52,11 @@ fn particle_bad(i: u32, p: Particle) -> u32 {
         code = BAD_PRESSURE;
     } else if (any(p.pos < params.grid_origin) || any(p.pos > params.domain_max)) {
         code = BAD_OUTSIDE;
+    } else if (p.phase == SOIL) {
+        let s = soil[i].stress;
+        if (!(finite(s.x) && finite(s.y) && finite(s.z) && finite(s.w))) {
+            code = BAD_STRESS;
+        }
     }
     if (code == 0u) {
         return HEALTHY;
@@ -78,7 +95,13 @@ fn health_partial(
                 let m = params.materials[p.phase];
                 let v2 = dot(p.vel, p.vel);
                 let height = p.pos - params.grid_origin;
-                energy = p.mass * (0.5 * v2 - dot(params.gravity, height) + tait_energy(p.rho, m));
+                var elastic = 0.0;
+                if (p.phase == SOIL) {
+                    elastic = soil_energy(soil[i].stress, p.rho, m);
+                } else {
+                    elastic = tait_energy(p.rho, m);
+                }
+                energy = p.mass * (0.5 * v2 - dot(params.gravity, height) + elastic);
                 speed = sqrt(v2);
             }
         }

@@ -1,11 +1,13 @@
 // Leap-frog (kick-drift) with the step the GPU chose: `kick` sets v(n+1/2) = v(n-1/2) + a dt
 // before the continuity pass; `drift` then moves x += v(n+1/2) dt, rho += drho dt and updates
-// the pressure from the equation of state. Walls do not move.
+// the pressure from the equation of state (soil: the mean pressure of its stress, which the
+// soil pass has already advanced). Walls do not move.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> control: Control;
 @group(0) @binding(2) var<storage, read_write> particles: array<Particle>;
 @group(0) @binding(8) var<storage, read> rates: array<Rate>;
+@group(0) @binding(13) var<storage, read> soil: array<Soil>;
 
 @compute @workgroup_size(64)
 fn kick(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -33,6 +35,11 @@ fn drift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
     }
     p.pos = p.pos + p.vel * dt;
     p.rho = p.rho + rates[i].drho * dt;
-    p.p = eos_pressure(p.rho, params.materials[p.phase]);
+    if (p.phase == SOIL) {
+        let s = soil[i].stress;
+        p.p = -(s.x + s.y + s.w) / 3.0;
+    } else {
+        p.p = eos_pressure(p.rho, params.materials[p.phase]);
+    }
     particles[i] = p;
 }

@@ -1,5 +1,7 @@
-// Momentum (the paper's Eq. 6) with Monaghan's artificial viscosity. Water: sigma = -p I.
-// Walls contribute their extrapolated pressure; free-slip walls take no viscous share.
+// Momentum (the paper's Eq. 6) with Monaghan's artificial viscosity, one kernel for every
+// material: water and air with sigma = -p I (the scalar sum), soil with its full stress tensor
+// plus the artificial stress (the tensor sum). Walls contribute their extrapolated pressure or
+// stress; free-slip walls take no viscous share. Mass-proportional damping where a material asks.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> control: Control;
@@ -8,6 +10,71 @@
 @group(0) @binding(6) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(7) var<storage, read> sorted: array<u32>;
 @group(0) @binding(8) var<storage, read_write> rates: array<Rate>;
+@group(0) @binding(13) var<storage, read> soil: array<Soil>;
+
+// Exponent n of the artificial stress's f^n, f = W(r) / W(dx) (Bui et al. 2008).
+const ART_EXPONENT: f32 = 2.55;
+
+// Acceleration of soil particle i by the stress divergence, sum_j m_j (sigma_i / rho_i^2 +
+// sigma_j / rho_j^2 - Pi_ij I + f^n (R_i + R_j)) . grad_i W_ij, over soil and wall neighbours.
+// Walls take the soil's reference density with their own volume, so their mass is that of a
+// soil particle whatever the wall's fluid density.
+fn soil_acceleration(i: u32, pi: Particle) -> vec2<f32> {
+    let mat = params.materials[SOIL];
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    let eps = 0.01 * h * h;
+    let inv_h = 1.0 / h;
+    let norm_h = params.kernel_norm * inv_h;
+    let visc_coef = -mat.alpha * mat.c0 * h;
+    let si = soil[i];
+    let ti = si.stress.xyz / (pi.rho * pi.rho);
+    let has_art_i = any(si.art != vec3<f32>(0.0));
+    var acc = vec2<f32>(0.0);
+    let c = cell_coords(pi.pos);
+    for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
+        let range = neighbour_row(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let j = sorted[k];
+            if (j == i) {
+                continue;
+            }
+            let pj = particles[j];
+            let wall_j = is_wall(pj.phase);
+            if (!wall_j && pj.phase != SOIL) {
+                continue;
+            }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= support2 || r2 == 0.0) {
+                continue;
+            }
+            let rr = sqrt(r2);
+            let grad = r * kernel_grad(rr, 1.0 / rr, inv_h, norm_h, params.kernel);
+            let sj = soil[j];
+            var mj = pj.mass;
+            var rho_j = pj.rho;
+            var vj = pj.vel;
+            var art_j = sj.art;
+            if (wall_j) {
+                rho_j = mat.rho0;
+                mj = mat.rho0 * (pj.mass / pj.rho);
+                vj = sj.wall_vel;
+                art_j = vec3<f32>(0.0);
+            }
+            // Walls carry the mirrored soil velocity (free-slip: the normal part only).
+            let vr = min(dot(pi.vel - vj, r), 0.0);
+            let visc = visc_coef * vr / ((r2 + eps) * (0.5 * (pi.rho + rho_j)));
+            var t = ti + sj.stress.xyz / (rho_j * rho_j) - vec3<f32>(visc, visc, 0.0);
+            if (has_art_i || any(art_j != vec3<f32>(0.0))) {
+                let f = kernel_w(rr, h, params.kernel_norm, params.kernel) * mat.inv_w_dx;
+                t += pow(f, ART_EXPONENT) * (si.art + art_j);
+            }
+            acc += mj * vec2<f32>(t.x * grad.x + t.z * grad.y, t.z * grad.x + t.y * grad.y);
+        }
+    }
+    return acc;
+}
 
 @compute @workgroup_size(64)
 fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -20,13 +87,17 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
         return;
     }
     let mat = params.materials[pi.phase];
+    let g = params.gravity - mat.damping * pi.vel;
+    if (pi.phase == SOIL) {
+        rates[i].acc = soil_acceleration(i, pi) + g;
+        return;
+    }
     let h = params.h;
     let support2 = 4.0 * h * h;
     let eps = 0.01 * h * h;
     let inv_h = 1.0 / h;
     let norm_h = params.kernel_norm * inv_h;
     let visc_coef = -mat.alpha * mat.c0 * h;
-    let g = params.gravity;
     let p_over_rho2_i = pi.p / (pi.rho * pi.rho);
     var acc = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);

@@ -1,6 +1,7 @@
 // Virtual boundary particles: pressure extrapolated from the fluid with the hydrostatic
 // correction of Adami et al. (2012), density from the inverse equation of state, and for no-slip
-// walls the mirrored fluid velocity used by the viscous term.
+// walls the mirrored fluid velocity used by the viscous term (`wall_state`); and, for soil, the
+// stress tensor extrapolated the same way with the mirrored soil velocity (`wall_stress`).
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> control: Control;
@@ -8,9 +9,10 @@
 @group(0) @binding(4) var<storage, read> cell_count: array<u32>;
 @group(0) @binding(6) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(7) var<storage, read> sorted: array<u32>;
+@group(0) @binding(13) var<storage, read_write> soil: array<Soil>;
 
 fn is_fluid(phase: u32) -> bool {
-    return phase == 0u || phase == 2u;
+    return phase == WATER || phase == AIR;
 }
 
 @compute @workgroup_size(64)
@@ -61,4 +63,85 @@ fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     particles[i].p = p;
     particles[i].rho = eos_density(p, params.materials[0]);
     particles[i].vel = v;
+}
+
+// Reflection of a 2D stress (xx, yy, xy) across the plane of unit normal n: M sigma M with
+// M = I - 2 n n^T, so that sigma + M sigma M carries no shear traction on the plane.
+fn reflect_stress(s: vec3<f32>, n: vec2<f32>) -> vec3<f32> {
+    let t = vec2<f32>(s.x * n.x + s.z * n.y, s.z * n.x + s.y * n.y);
+    let nn = dot(n, t);
+    return vec3<f32>(
+        s.x - 4.0 * n.x * t.x + 4.0 * nn * n.x * n.x,
+        s.y - 4.0 * n.y * t.y + 4.0 * nn * n.y * n.y,
+        s.z - 2.0 * (n.x * t.y + n.y * t.x) + 4.0 * nn * n.x * n.y,
+    );
+}
+
+// The soil's stress and velocity mirrored onto a wall particle. With the Shepard means sigma_f
+// and v_f of the soil neighbours and the wall normal n (the mean of x_w - x_j, pointing into the
+// wall): no-slip walls carry sigma_f and -v_f, free-slip walls the reflections M sigma_f M and
+// v_f - 2 (v_f . n) n (no shear traction, no tangential drag, the normal approach resisted).
+// Both then take the isotropic hydrostatic correction of Adami et al.,
+// sigma_w -= (g . sum_j rho_j r W / sum_j W) I.
+@compute @workgroup_size(64)
+fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = flat_index(gid, nwg);
+    if (i >= params.n_particles || chunk_done()) {
+        return;
+    }
+    let pi = particles[i];
+    if (!is_wall(pi.phase)) {
+        return;
+    }
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    var sum_w = 0.0;
+    var sum_sw = vec4<f32>(0.0);
+    var sum_rw = vec2<f32>(0.0);
+    var sum_rho_r = vec2<f32>(0.0);
+    var sum_vw = vec2<f32>(0.0);
+    let c = cell_coords(pi.pos);
+    for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
+        let range = neighbour_row(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let j = sorted[k];
+            let pj = particles[j];
+            if (pj.phase != SOIL) {
+                continue;
+            }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= support2) {
+                continue;
+            }
+            let w = kernel_w(sqrt(r2), h, params.kernel_norm, params.kernel);
+            sum_w += w;
+            sum_sw += soil[j].stress * w;
+            sum_rw += r * w;
+            sum_rho_r += pj.rho * w * r;
+            sum_vw += pj.vel * w;
+        }
+    }
+    var stress = vec4<f32>(0.0);
+    var v = vec2<f32>(0.0);
+    if (sum_w > 0.0) {
+        let gr = dot(params.gravity, sum_rho_r) / sum_w;
+        var sf = sum_sw / sum_w;
+        let vf = sum_vw / sum_w;
+        if (pi.phase == WALL_NO_SLIP) {
+            v = -vf;
+        } else {
+            let len = length(sum_rw);
+            var nrm = vec2<f32>(0.0);
+            if (len > 0.0) {
+                nrm = sum_rw / len;
+            }
+            v = vf - 2.0 * dot(vf, nrm) * nrm;
+            let m = reflect_stress(sf.xyz, nrm);
+            sf = vec4<f32>(m, sf.w);
+        }
+        stress = sf - vec4<f32>(gr, gr, 0.0, gr);
+    }
+    soil[i].stress = stress;
+    soil[i].wall_vel = v;
 }

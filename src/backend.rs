@@ -2,7 +2,7 @@
 
 use crate::error::Result;
 use crate::profile::PassTiming;
-use crate::state::{Health, Particle};
+use crate::state::{Health, Particle, Soil};
 
 /// Most steps an advance of `duration` may take before the step is deemed collapsed: a thousand
 /// times the count at the rest CFL limit `dt_bound`.
@@ -23,12 +23,14 @@ pub trait Backend {
     fn steps(&mut self) -> Result<u64>;
     /// A copy of all particles, walls included (a read-back on the GPU).
     fn particles(&mut self) -> Result<Vec<Particle>>;
+    /// A copy of the soil records (a read-back on the GPU; one unused record without soil).
+    fn soil(&mut self) -> Result<Vec<Soil>>;
     /// Energy, top speed and the first bad particle, reduced on the device (16 bytes read).
     fn health(&mut self) -> Result<Health>;
     /// Keeps a copy of the current state as the last good one (a device-side copy).
     fn keep_good(&mut self) -> Result<()>;
-    /// The state last kept by `keep_good` (the initial state before any).
-    fn last_good(&mut self) -> Result<Vec<Particle>>;
+    /// The particles and soil records last kept by `keep_good` (the initial state before any).
+    fn last_good(&mut self) -> Result<(Vec<Particle>, Vec<Soil>)>;
     /// Bytes read back from the device so far (0 on the CPU path).
     fn readback_bytes(&self) -> u64;
     /// Times every pass of the steps from now on; returns how they are timed.

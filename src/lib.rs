@@ -123,6 +123,14 @@ impl Simulation {
         self.backend.particles()
     }
 
+    /// Soil records, one per particle (empty in a scene without soil).
+    pub fn soil(&mut self) -> Result<Vec<state::Soil>> {
+        if self.scene.soil.is_empty() {
+            return Ok(Vec::new());
+        }
+        self.backend.soil()
+    }
+
     /// Energy, top speed and the first bad particle, reduced on the device (16 bytes read).
     pub fn health(&mut self) -> Result<state::Health> {
         self.backend.health()
@@ -133,9 +141,16 @@ impl Simulation {
         self.backend.keep_good()
     }
 
-    /// The state last kept by [`Simulation::keep_good`] (the initial state before any).
-    pub fn last_good(&mut self) -> Result<Vec<state::Particle>> {
-        self.backend.last_good()
+    /// The particles and soil records (empty without soil) last kept by
+    /// [`Simulation::keep_good`] (the initial state before any).
+    pub fn last_good(&mut self) -> Result<(Vec<state::Particle>, Vec<state::Soil>)> {
+        let (particles, soil) = self.backend.last_good()?;
+        let soil = if self.scene.soil.is_empty() {
+            Vec::new()
+        } else {
+            soil
+        };
+        Ok((particles, soil))
     }
 
     /// Bytes read back from the device so far (0 on the CPU path).

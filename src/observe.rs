@@ -1,4 +1,5 @@
-//! Observers evaluated on a particle snapshot: front position, point probes, energies, speed.
+//! Observers evaluated on a particle snapshot: front position, surface height, point probes,
+//! energies, speed.
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
 
@@ -30,7 +31,17 @@ pub fn evaluate(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
         Observer::MaxSpeed { slot, .. } => {
             moving(*slot).map(|p| speed2(p).sqrt()).fold(0.0, f64::max)
         }
+        Observer::SurfaceHeight { slot, x, .. } => surface_height(scene, particles, *slot, *x),
     }
+}
+
+/// Top (centre + dx / 2) of the material's highest particle within h of `x` (NaN where none).
+pub fn surface_height(scene: &Scene, particles: &[Particle], slot: u32, x: f64) -> f64 {
+    particles
+        .iter()
+        .filter(|p| p.phase == slot && (p.pos[0] as f64 - x).abs() <= scene.h)
+        .map(|p| p.pos[1] as f64 + 0.5 * scene.dx)
+        .fold(f64::NAN, f64::max)
 }
 
 fn speed2(p: &Particle) -> f64 {

@@ -1,6 +1,6 @@
 //! Derives the uniform [`Params`] block (grid, kernel, materials) from a [`Scene`].
 
-use crate::kernel::{CELL_REACH, kernel_norm};
+use crate::kernel::{CELL_REACH, kernel_norm, kernel_w};
 use crate::scene::Scene;
 use crate::state::{MaterialParams, Params};
 
@@ -13,23 +13,45 @@ pub fn params_for(scene: &Scene) -> Params {
     let nx = (((scene.domain.max[0] - scene.domain.min[0]) / cell).ceil() as u32).max(1);
     let ny = (((scene.domain.max[1] - scene.domain.min[1]) / cell).ceil() as u32).max(1);
     let n = scene.particles.len() as u32;
+    let h = scene.h as f32;
+    let norm = kernel_norm(h, scene.kernel.id());
+    let w_dx = kernel_w(scene.dx as f32, h, norm, scene.kernel.id());
     let mut materials = [MaterialParams::default(); crate::state::MATERIAL_SLOTS];
     for (slot, m) in scene.materials.iter().enumerate() {
         // Empty slots get harmless values so no kernel divides by zero.
-        let (rho0, c0, alpha, delta) = match m {
-            Some(m) => (m.rho0, m.c0, m.alpha, m.delta),
-            None => (1000.0, 10.0, 0.0, 0.0),
+        let Some(m) = m else {
+            materials[slot] = MaterialParams {
+                rho0: 1000.0,
+                c0: 10.0,
+                stiffness: 1000.0 * 10.0 * 10.0 / 7.0,
+                bulk: 1.0,
+                shear: 1.0,
+                ..Default::default()
+            };
+            continue;
         };
-        materials[slot] = MaterialParams {
-            rho0: rho0 as f32,
-            c0: c0 as f32,
-            stiffness: (rho0 * c0 * c0 / 7.0) as f32,
-            alpha: alpha as f32,
-            delta: delta as f32,
-            _pad: [0.0; 3],
+        let mut mp = MaterialParams {
+            rho0: m.rho0 as f32,
+            c0: m.c0 as f32,
+            stiffness: (m.rho0 * m.c0 * m.c0 / 7.0) as f32,
+            alpha: m.alpha as f32,
+            delta: m.delta as f32,
+            damping: m.damping as f32,
+            bulk: 1.0,
+            shear: 1.0,
+            ..Default::default()
         };
+        if let Some(s) = &m.soil {
+            mp.bulk = s.bulk as f32;
+            mp.shear = s.shear as f32;
+            mp.alpha_phi = s.alpha_phi() as f32;
+            mp.alpha_psi = s.alpha_psi() as f32;
+            mp.k_c = s.k_c() as f32;
+            mp.art_stress = s.artificial_stress as f32;
+            mp.inv_w_dx = 1.0 / w_dx;
+        }
+        materials[slot] = mp;
     }
-    let h = scene.h as f32;
     Params {
         grid_origin: [scene.domain.min[0] as f32, scene.domain.min[1] as f32],
         cell_size: cell as f32,
@@ -39,7 +61,7 @@ pub fn params_for(scene: &Scene) -> Params {
         n_cells: nx * ny,
         gravity: [scene.gravity[0] as f32, scene.gravity[1] as f32],
         h,
-        kernel_norm: kernel_norm(h, scene.kernel.id()),
+        kernel_norm: norm,
         cfl: scene.run.cfl as f32,
         filter_interval: scene.run.filter_interval,
         n_partials: n.div_ceil(WORKGROUP).max(1),

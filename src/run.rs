@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::output::render::{self, RenderField};
 use crate::output::{ObservablesCsv, Summary, vtu, write_summary};
 use crate::scene::Scene;
-use crate::state::{Particle, is_wall};
+use crate::state::{Particle, Soil, is_wall};
 use crate::{BackendChoice, Simulation, observe, profile};
 
 /// Options of a run.
@@ -143,9 +143,9 @@ impl Watch {
     /// Writes the last good state beside the frames and returns the error to report.
     fn fail(&self, sim: &mut Simulation, dir: &Path, what: String) -> Error {
         let file = dir.join("last_good.vtu");
-        let saved = sim.last_good().and_then(|ps| {
-            let moving: Vec<Particle> = ps.into_iter().filter(|p| !is_wall(p.phase)).collect();
-            vtu::write_vtu(&file, &moving, &vtu::particle_fields(&moving))
+        let saved = sim.last_good().and_then(|(ps, soil)| {
+            let (moving, soil) = moving_only(&ps, &soil);
+            vtu::write_vtu(&file, &moving, &vtu::particle_fields(&moving, &soil))
         });
         let kept = match saved {
             Ok(()) => format!(
@@ -159,6 +159,16 @@ impl Watch {
             "{what}; {kept}; lower run.cfl or refine the particle spacing"
         ))
     }
+}
+
+/// The moving particles and their soil records (none without soil), walls left out.
+fn moving_only(particles: &[Particle], soil: &[Soil]) -> (Vec<Particle>, Vec<Soil>) {
+    let keep = |i: &usize| !is_wall(particles[*i].phase);
+    let moving = (0..particles.len()).filter(keep).map(|i| particles[i]);
+    let soil_moving = (0..soil.len().min(particles.len()))
+        .filter(keep)
+        .map(|i| soil[i]);
+    (moving.collect(), soil_moving.collect())
 }
 
 /// Runs `scene` and writes summary.json, observables.csv and (optionally) frames.
@@ -208,8 +218,13 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             return if obs { csv.row(t, &[]) } else { Ok(()) };
         }
         let particles = sim.particles()?;
+        let soil = if frame || picture {
+            sim.soil()?
+        } else {
+            Vec::new()
+        };
         if let Some(field) = opts.render.filter(|_| picture) {
-            let img = render::render(sim.scene(), &particles, field, 800);
+            let img = render::render(sim.scene(), &particles, &soil, field, 800);
             let file = frames_dir.join(format!("{name}_{}_{pictures:04}.png", field.name()));
             render::write_png(&file, &img)?;
             let last = dir.join(format!("{name}_{}.png", field.name()));
@@ -224,15 +239,12 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             csv.row(t, &values)?;
         }
         if frame {
-            let moving: Vec<Particle> = particles
-                .into_iter()
-                .filter(|p| !is_wall(p.phase))
-                .collect();
+            let (moving, soil) = moving_only(&particles, &soil);
             let file = format!("{name}_{:04}.vtu", frames.len());
             vtu::write_vtu(
                 &frames_dir.join(&file),
                 &moving,
-                &vtu::particle_fields(&moving),
+                &vtu::particle_fields(&moving, &soil),
             )?;
             frames.push((t, format!("frames/{file}")));
             vtu::write_pvd(&dir.join(format!("{name}.pvd")), frames)?;
@@ -245,7 +257,7 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         vtu::write_vtu(
             &dir.join("walls.vtu"),
             &walls,
-            &vtu::particle_fields(&walls),
+            &vtu::particle_fields(&walls, &[]),
         )?;
     }
     let clock = Instant::now();

@@ -8,9 +8,10 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::cpu::soil::artificial_stress;
 use crate::error::{Error, Result};
 use crate::geometry::{Lattice, Region};
-use crate::state::{self, MATERIAL_SLOTS, Particle};
+use crate::state::{self, MATERIAL_SLOTS, Particle, Soil};
 
 /// A case file as written: see `docs/case-format.md`.
 #[derive(Debug, Deserialize)]
@@ -92,8 +93,41 @@ pub struct MaterialSpec {
     pub sound_speed: Option<f64>,
     /// Monaghan's artificial viscosity alpha (default 0.02).
     pub viscosity_alpha: Option<f64>,
-    /// delta-SPH density diffusion (default 0.1; 0 turns it off).
+    /// delta-SPH density diffusion (default 0.1 for water, 0 for soil; 0 turns it off).
     pub delta: Option<f64>,
+    /// Mass-proportional damping rate, 1/s: acceleration -damping v (default 0).
+    pub damping: Option<f64>,
+    /// Soil: Young's modulus E, Pa (give two of E, nu, K, G).
+    pub youngs_modulus: Option<f64>,
+    /// Soil: Poisson's ratio nu, below 0.5.
+    pub poisson_ratio: Option<f64>,
+    /// Soil: bulk modulus K, Pa.
+    pub bulk_modulus: Option<f64>,
+    /// Soil: shear modulus G, Pa.
+    pub shear_modulus: Option<f64>,
+    /// Soil: friction angle phi, degrees, 0..=60.
+    pub friction_angle: Option<f64>,
+    /// Soil: cohesion c, Pa (default 0).
+    pub cohesion: Option<f64>,
+    /// Soil: dilatancy angle psi, degrees, 0..=phi (default 0).
+    pub dilatancy_angle: Option<f64>,
+    /// Soil: initial stress of its bodies (default geostatic).
+    pub initial_stress: Option<InitialStress>,
+    /// Soil: lateral earth pressure coefficient of the geostatic state (default Jaky's
+    /// 1 - sin phi).
+    pub k0: Option<f64>,
+    /// Soil: artificial stress coefficient against the tensile instability (default 0.5).
+    pub artificial_stress: Option<f64>,
+}
+
+/// Initial stress of a soil body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialStress {
+    /// sigma_yy = -rho g depth below the body's top, sigma_xx = sigma_zz = k0 sigma_yy.
+    Geostatic,
+    /// Stress-free.
+    Zero,
 }
 
 /// A body of moving particles: a rectangle or a polygon filled on the lattice.
@@ -179,6 +213,9 @@ pub enum ObserverKind {
     PotentialEnergy,
     /// Largest particle speed.
     MaxSpeed,
+    /// Height of a material's surface at `x`: the top (centre + dx / 2) of its highest particle
+    /// within h of `x`.
+    SurfaceHeight,
 }
 
 /// An observer as written in the case.
@@ -191,6 +228,8 @@ pub struct ObserverSpec {
     pub point: Option<[f64; 2]>,
     pub quantity: Option<String>,
     pub origin: Option<f64>,
+    /// Abscissa of a `surface_height` observer, m.
+    pub x: Option<f64>,
 }
 
 /// A validated material in its slot.
@@ -200,9 +239,65 @@ pub struct Material {
     pub kind: MaterialKind,
     pub slot: u32,
     pub rho0: f64,
+    /// Sound speed; for soil the P-wave speed sqrt((K + 4G/3) / rho0).
     pub c0: f64,
     pub alpha: f64,
     pub delta: f64,
+    pub damping: f64,
+    /// The elasto-plastic model of a soil.
+    pub soil: Option<SoilModel>,
+}
+
+/// Drucker-Prager soil (plane strain, fitted to Mohr-Coulomb as Bui et al. 2008 do).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SoilModel {
+    /// Bulk modulus K, Pa.
+    pub bulk: f64,
+    /// Shear modulus G, Pa.
+    pub shear: f64,
+    /// Friction angle, degrees.
+    pub friction_deg: f64,
+    /// Cohesion, Pa.
+    pub cohesion: f64,
+    /// Dilatancy angle, degrees.
+    pub dilatancy_deg: f64,
+    pub initial_stress: InitialStress,
+    pub k0: f64,
+    pub artificial_stress: f64,
+}
+
+impl SoilModel {
+    /// Poisson's ratio (3K - 2G) / (2 (3K + G)).
+    pub fn poisson(&self) -> f64 {
+        (3.0 * self.bulk - 2.0 * self.shear) / (2.0 * (3.0 * self.bulk + self.shear))
+    }
+
+    /// Constrained (oedometric) modulus K + 4G/3.
+    pub fn constrained_modulus(&self) -> f64 {
+        self.bulk + 4.0 / 3.0 * self.shear
+    }
+
+    /// Drucker-Prager coefficient tan(a) / sqrt(9 + 12 tan^2 a) of an angle in degrees.
+    pub fn dp_alpha(angle_deg: f64) -> f64 {
+        let t = angle_deg.to_radians().tan();
+        t / (9.0 + 12.0 * t * t).sqrt()
+    }
+
+    /// alpha_phi of the friction angle.
+    pub fn alpha_phi(&self) -> f64 {
+        Self::dp_alpha(self.friction_deg)
+    }
+
+    /// alpha_psi of the dilatancy angle.
+    pub fn alpha_psi(&self) -> f64 {
+        Self::dp_alpha(self.dilatancy_deg)
+    }
+
+    /// k_c = 3 c / sqrt(9 + 12 tan^2 phi).
+    pub fn k_c(&self) -> f64 {
+        let t = self.friction_deg.to_radians().tan();
+        3.0 * self.cohesion / (9.0 + 12.0 * t * t).sqrt()
+    }
 }
 
 /// Probe quantity.
@@ -253,6 +348,11 @@ pub enum Observer {
         name: String,
         slot: Option<u32>,
     },
+    SurfaceHeight {
+        name: String,
+        slot: u32,
+        x: f64,
+    },
 }
 
 impl Observer {
@@ -263,7 +363,8 @@ impl Observer {
             | Observer::Probe { name, .. }
             | Observer::KineticEnergy { name, .. }
             | Observer::PotentialEnergy { name, .. }
-            | Observer::MaxSpeed { name, .. } => name,
+            | Observer::MaxSpeed { name, .. }
+            | Observer::SurfaceHeight { name, .. } => name,
         }
     }
 }
@@ -291,6 +392,8 @@ pub struct Scene {
     /// Materials by slot (`state::WATER`, `SOIL`, `AIR`).
     pub materials: [Option<Material>; MATERIAL_SLOTS],
     pub particles: Vec<Particle>,
+    /// Soil records, one per particle, when the scene has soil (else empty).
+    pub soil: Vec<Soil>,
     pub wall_count: usize,
     pub run: RunControls,
     pub observers: Vec<Observer>,
@@ -321,6 +424,13 @@ impl Scene {
             .map(|m| m.c0)
             .fold(0.0, f64::max);
         self.run.cfl * self.h / c0.max(1e-30)
+    }
+
+    /// True when the scene has moving particles of the material in `slot`.
+    pub fn has(&self, slot: u32) -> bool {
+        self.particles[self.wall_count..]
+            .iter()
+            .any(|p| p.phase == slot)
     }
 
     /// The material in a slot, if the scene has it.
@@ -431,6 +541,139 @@ fn shape_region(
     }
 }
 
+fn kind_name(kind: MaterialKind) -> &'static str {
+    match kind {
+        MaterialKind::Water => "water",
+        MaterialKind::Soil => "soil",
+        MaterialKind::Air => "air",
+    }
+}
+
+/// The soil-only fields a water or air material must not carry.
+fn no_soil_fields(field: &str, spec: &MaterialSpec) -> Check<()> {
+    let given = [
+        ("youngs_modulus", spec.youngs_modulus.is_some()),
+        ("poisson_ratio", spec.poisson_ratio.is_some()),
+        ("bulk_modulus", spec.bulk_modulus.is_some()),
+        ("shear_modulus", spec.shear_modulus.is_some()),
+        ("friction_angle", spec.friction_angle.is_some()),
+        ("cohesion", spec.cohesion.is_some()),
+        ("dilatancy_angle", spec.dilatancy_angle.is_some()),
+        ("initial_stress", spec.initial_stress.is_some()),
+        ("k0", spec.k0.is_some()),
+        ("artificial_stress", spec.artificial_stress.is_some()),
+    ];
+    match given.iter().find(|g| g.1) {
+        Some((name, _)) => fail(
+            format!("{field}.{name}"),
+            format!("applies to soil only, not to {}", kind_name(spec.kind)),
+        ),
+        None => Ok(()),
+    }
+}
+
+/// The elastic moduli (any two of E, nu, K, G), the Drucker-Prager parameters and the initial
+/// stress of a soil, checked.
+fn soil_model(field: &str, spec: &MaterialSpec) -> Check<SoilModel> {
+    let modulus = |name: &str, v: Option<f64>| -> Check<Option<f64>> {
+        match v {
+            Some(v) if !(v.is_finite() && v > 0.0) => fail(
+                format!("{field}.{name}"),
+                format!("must be a positive modulus in Pa, got {v}"),
+            ),
+            v => Ok(v),
+        }
+    };
+    let e = modulus("youngs_modulus", spec.youngs_modulus)?;
+    let k = modulus("bulk_modulus", spec.bulk_modulus)?;
+    let g = modulus("shear_modulus", spec.shear_modulus)?;
+    let nu = spec.poisson_ratio;
+    if let Some(nu) = nu
+        && !(nu.is_finite() && nu > -1.0 && nu < 0.5)
+    {
+        return fail(
+            format!("{field}.poisson_ratio"),
+            format!("must lie in (-1, 0.5), got {nu}"),
+        );
+    }
+    let (bulk, shear) = match (e, nu, k, g) {
+        (Some(e), Some(nu), None, None) => (e / (3.0 * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu))),
+        (None, None, Some(k), Some(g)) => (k, g),
+        (None, Some(nu), Some(k), None) => (k, 3.0 * k * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu))),
+        (None, Some(nu), None, Some(g)) => (2.0 * g * (1.0 + nu) / (3.0 * (1.0 - 2.0 * nu)), g),
+        (Some(e), None, Some(k), None) if e < 9.0 * k => (k, 3.0 * k * e / (9.0 * k - e)),
+        (Some(e), None, None, Some(g)) if e < 3.0 * g => (e * g / (3.0 * (3.0 * g - e)), g),
+        (Some(_), None, Some(_), None) | (Some(_), None, None, Some(_)) => {
+            return fail(
+                format!("{field}.youngs_modulus"),
+                "with this bulk or shear modulus Poisson's ratio falls outside (-1, 0.5)",
+            );
+        }
+        _ => {
+            return fail(
+                field,
+                "give exactly two of youngs_modulus, poisson_ratio, bulk_modulus, shear_modulus",
+            );
+        }
+    };
+    let phi = spec.friction_angle.ok_or_else(|| {
+        (
+            format!("{field}.friction_angle"),
+            "missing: a soil needs its friction angle in degrees".to_string(),
+        )
+    })?;
+    if !(phi.is_finite() && (0.0..=60.0).contains(&phi)) {
+        return fail(
+            format!("{field}.friction_angle"),
+            format!("must lie in 0..=60 degrees, got {phi}"),
+        );
+    }
+    let cohesion = spec.cohesion.unwrap_or(0.0);
+    if !(cohesion.is_finite() && cohesion >= 0.0) {
+        return fail(
+            format!("{field}.cohesion"),
+            format!("must be a non-negative stress in Pa, got {cohesion}"),
+        );
+    }
+    if phi == 0.0 && cohesion == 0.0 {
+        return fail(
+            format!("{field}.cohesion"),
+            "a soil without friction needs a positive cohesion, or it has no strength",
+        );
+    }
+    let psi = spec.dilatancy_angle.unwrap_or(0.0);
+    if !(psi.is_finite() && psi >= 0.0 && psi <= phi) {
+        return fail(
+            format!("{field}.dilatancy_angle"),
+            format!("must lie in 0..=friction_angle ({phi}) degrees, got {psi}"),
+        );
+    }
+    let k0 = spec.k0.unwrap_or(1.0 - phi.to_radians().sin());
+    if !(k0.is_finite() && k0 > 0.0 && k0 <= 3.0) {
+        return fail(
+            format!("{field}.k0"),
+            format!("must lie in (0, 3], got {k0}"),
+        );
+    }
+    let artificial_stress = spec.artificial_stress.unwrap_or(0.5);
+    if !(artificial_stress.is_finite() && (0.0..=1.0).contains(&artificial_stress)) {
+        return fail(
+            format!("{field}.artificial_stress"),
+            format!("must lie in 0..=1, got {artificial_stress}"),
+        );
+    }
+    Ok(SoilModel {
+        bulk,
+        shear,
+        friction_deg: phi,
+        cohesion,
+        dilatancy_deg: psi,
+        initial_stress: spec.initial_stress.unwrap_or(InitialStress::Geostatic),
+        k0,
+        artificial_stress,
+    })
+}
+
 fn validate(case: CaseFile) -> Check<Scene> {
     if case.name.trim().is_empty() {
         return fail("name", "must not be empty");
@@ -513,16 +756,11 @@ fn validate(case: CaseFile) -> Check<Scene> {
         let field = format!("materials.{name}");
         let slot = match spec.kind {
             MaterialKind::Water => state::WATER,
-            MaterialKind::Soil | MaterialKind::Air => {
+            MaterialKind::Soil => state::SOIL,
+            MaterialKind::Air => {
                 return fail(
                     format!("{field}.kind"),
-                    format!(
-                        "`{}` is not available in this version: only `water` runs so far",
-                        match spec.kind {
-                            MaterialKind::Soil => "soil",
-                            _ => "air",
-                        }
-                    ),
+                    "`air` is not available in this version: `water` and `soil` run so far",
                 );
             }
         };
@@ -530,15 +768,31 @@ fn validate(case: CaseFile) -> Check<Scene> {
             return fail(
                 format!("{field}.kind"),
                 format!(
-                    "a scene has one material of each kind; `{}` is already water",
-                    other.name
+                    "a scene has one material of each kind; `{}` is already {}",
+                    other.name,
+                    kind_name(spec.kind)
                 ),
             );
         }
         let rho0 = positive(&format!("{field}.density"), spec.density)?;
-        let c0 = match spec.sound_speed {
-            Some(c) => positive(&format!("{field}.sound_speed"), c)?,
-            None => {
+        let soil = match spec.kind {
+            MaterialKind::Soil => Some(soil_model(&field, spec)?),
+            _ => {
+                no_soil_fields(&field, spec)?;
+                None
+            }
+        };
+        let c0 = match (soil, spec.sound_speed) {
+            (Some(_), Some(_)) => {
+                return fail(
+                    format!("{field}.sound_speed"),
+                    "a soil's wave speed follows from its moduli, sqrt((K + 4G/3) / density): \
+                     remove it",
+                );
+            }
+            (Some(m), None) => (m.constrained_modulus() / rho0).sqrt(),
+            (None, Some(c)) => positive(&format!("{field}.sound_speed"), c)?,
+            (None, None) => {
                 let c = 10.0 * (2.0 * g * tallest).sqrt().max(fastest);
                 if c <= 0.0 {
                     return fail(
@@ -549,18 +803,27 @@ fn validate(case: CaseFile) -> Check<Scene> {
                 c
             }
         };
-        let alpha = spec.viscosity_alpha.unwrap_or(0.02);
+        let alpha = spec
+            .viscosity_alpha
+            .unwrap_or(if soil.is_some() { 0.1 } else { 0.02 });
         if !(alpha.is_finite() && (0.0..=10.0).contains(&alpha)) {
             return fail(
                 format!("{field}.viscosity_alpha"),
                 format!("must lie in 0..=10, got {alpha}"),
             );
         }
-        let delta = spec.delta.unwrap_or(0.1);
+        let delta = spec.delta.unwrap_or(if soil.is_some() { 0.0 } else { 0.1 });
         if !(delta.is_finite() && (0.0..=1.0).contains(&delta)) {
             return fail(
                 format!("{field}.delta"),
                 format!("must lie in 0..=1, got {delta}"),
+            );
+        }
+        let damping = spec.damping.unwrap_or(0.0);
+        if !(damping.is_finite() && damping >= 0.0) {
+            return fail(
+                format!("{field}.damping"),
+                format!("must be a non-negative rate in 1/s, got {damping}"),
             );
         }
         materials[slot as usize] = Some(Material {
@@ -571,6 +834,8 @@ fn validate(case: CaseFile) -> Check<Scene> {
             c0,
             alpha,
             delta,
+            damping,
+            soil,
         });
     }
     let slot_of = |name: &str| {
@@ -580,11 +845,13 @@ fn validate(case: CaseFile) -> Check<Scene> {
             .find(|m| m.name == name)
             .map(|m| m.slot)
     };
-    // Walls take the first material's density for their mass.
+    // Walls take the fluid's density for their mass (their fluid pressure and density follow
+    // water's equation of state), else the first material's; soil treats them by volume.
     let wall_rho = materials
         .iter()
         .flatten()
-        .next()
+        .find(|m| m.kind != MaterialKind::Soil)
+        .or(materials.iter().flatten().next())
         .map(|m| m.rho0)
         .unwrap_or(1000.0);
 
@@ -643,10 +910,18 @@ fn validate(case: CaseFile) -> Check<Scene> {
         }
     }
     let wall_count = particles.len();
+    let mut soil_stress: Vec<(usize, [f32; 4])> = Vec::new();
     for (b, (body, region)) in case.bodies.iter().zip(&body_regions).enumerate() {
         let field = format!("bodies[{b}]");
         let slot = slot_of(&body.material).expect("checked above");
         let mat = materials[slot as usize].as_ref().expect("slot filled");
+        if body.hydrostatic && mat.soil.is_some() {
+            return fail(
+                format!("{field}.hydrostatic"),
+                "applies to water; a soil body's initial stress is its material's \
+                 `initial_stress`",
+            );
+        }
         let stiffness = mat.rho0 * mat.c0 * mat.c0 / 7.0;
         let top = region.bounds().1[1];
         let before = particles.len();
@@ -656,7 +931,16 @@ fn validate(case: CaseFile) -> Check<Scene> {
             }
             let mut rho = mat.rho0;
             let mut p = 0.0;
-            if body.hydrostatic {
+            if let Some(soil) = &mat.soil {
+                let depth = top - pos[1];
+                let syy = match soil.initial_stress {
+                    InitialStress::Geostatic => -mat.rho0 * (-case.gravity[1]) * depth,
+                    InitialStress::Zero => 0.0,
+                };
+                let sxx = soil.k0 * syy;
+                p = -(sxx + syy + sxx) / 3.0;
+                soil_stress.push((particles.len(), [sxx as f32, syy as f32, 0.0, sxx as f32]));
+            } else if body.hydrostatic {
                 p = mat.rho0 * (-case.gravity[1]) * (top - pos[1]);
                 rho = mat.rho0 * (p / stiffness + 1.0).max(1e-6).powf(1.0 / 7.0);
             }
@@ -674,6 +958,21 @@ fn validate(case: CaseFile) -> Check<Scene> {
                 &field,
                 format!("fills no lattice site at spacing {dx} (too small, or inside a wall)"),
             );
+        }
+    }
+
+    // Soil records: the initial stress of soil particles, zero elsewhere (walls fill theirs from
+    // the soil as the run starts); none at all in a scene without soil.
+    let mut soil = Vec::new();
+    if let Some(model) = materials[state::SOIL as usize]
+        .as_ref()
+        .and_then(|m| m.soil)
+    {
+        soil = vec![Soil::default(); particles.len()];
+        for (i, stress) in soil_stress {
+            soil[i].stress = stress;
+            soil[i].art =
+                artificial_stress(stress, particles[i].rho, model.artificial_stress as f32);
         }
     }
 
@@ -768,6 +1067,25 @@ fn validate(case: CaseFile) -> Check<Scene> {
                 name: named("max_speed")?,
                 slot: material_slot(false)?,
             },
+            ObserverKind::SurfaceHeight => {
+                let x = spec.x.ok_or_else(|| {
+                    (
+                        format!("{field}.x"),
+                        "missing: a surface_height observer needs the abscissa x".to_string(),
+                    )
+                })?;
+                check_inside(
+                    &format!("{field}.x"),
+                    [x, case.domain.min[1]],
+                    [x, case.domain.min[1]],
+                    &case.domain,
+                )?;
+                Observer::SurfaceHeight {
+                    name: named("surface_height")?,
+                    slot: material_slot(true)?.expect("required"),
+                    x,
+                }
+            }
         };
         if obs.name() == "t" || !names.insert(obs.name().to_string()) {
             return fail(
@@ -788,6 +1106,7 @@ fn validate(case: CaseFile) -> Check<Scene> {
         gravity: case.gravity,
         materials,
         particles,
+        soil,
         wall_count,
         run: RunControls {
             end_time,

@@ -1,7 +1,9 @@
 //! The pass graph of one time step, derived from the scene: what a scene does not need is not
-//! scheduled (no walls: no wall pass; no density filter: no normalisation passes).
+//! scheduled (no walls: no wall pass; no density filter: no normalisation passes; no soil: no
+//! stress passes; no water or air: no wall pressure pass).
 
 use crate::scene::Scene;
+use crate::state::{AIR, SOIL, WATER};
 
 /// One pass of a time step. Each maps to WGSL entry points and their CPU twins.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,6 +24,8 @@ pub enum Pass {
     CommitDensity,
     /// Wall pressure, density and velocity from the fluid (`walls.wgsl: wall_state`).
     WallState,
+    /// Wall stress and velocity from the soil (`walls.wgsl: wall_stress`).
+    WallStress,
     /// Acceleration, Eq. (6) (`momentum.wgsl: momentum`).
     Momentum,
     /// Per-workgroup time-step limits (`timestep.wgsl: dt_partial`).
@@ -30,6 +34,9 @@ pub enum Pass {
     DtFinal,
     /// Leap-frog velocity update (`integrate.wgsl: kick`).
     Kick,
+    /// Soil stress from the kicked velocities: Jaumann rate, Drucker-Prager return, artificial
+    /// stress (`soil.wgsl: soil_stress`).
+    SoilStress,
     /// Density rate from the kicked velocities (`density.wgsl: continuity`).
     Continuity,
     /// Leap-frog position and density update (`integrate.wgsl: drift`).
@@ -53,10 +60,12 @@ impl Pass {
             Pass::NormalizeDensity => "normalize_density",
             Pass::CommitDensity => "commit_density",
             Pass::WallState => "wall_state",
+            Pass::WallStress => "wall_stress",
             Pass::Momentum => "momentum",
             Pass::DtPartial => "dt_partial",
             Pass::DtFinal => "dt_final",
             Pass::Kick => "kick",
+            Pass::SoilStress => "soil_stress",
             Pass::Continuity => "continuity",
             Pass::Drift => "drift",
             Pass::HealthPartial => "health_partial",
@@ -80,16 +89,18 @@ pub fn step_passes(scene: &Scene) -> Vec<Pass> {
     if scene.run.filter_interval > 0 {
         passes.extend([Pass::NormalizeDensity, Pass::CommitDensity]);
     }
-    if scene.wall_count > 0 {
+    let fluid = scene.has(WATER) || scene.has(AIR);
+    let soil = scene.has(SOIL);
+    if scene.wall_count > 0 && fluid {
         passes.push(Pass::WallState);
     }
-    passes.extend([
-        Pass::Momentum,
-        Pass::DtPartial,
-        Pass::DtFinal,
-        Pass::Kick,
-        Pass::Continuity,
-        Pass::Drift,
-    ]);
+    if scene.wall_count > 0 && soil {
+        passes.push(Pass::WallStress);
+    }
+    passes.extend([Pass::Momentum, Pass::DtPartial, Pass::DtFinal, Pass::Kick]);
+    if soil {
+        passes.push(Pass::SoilStress);
+    }
+    passes.extend([Pass::Continuity, Pass::Drift]);
     passes
 }

@@ -9,7 +9,7 @@ use bytemuck::{Pod, Zeroable};
 pub const MATERIAL_SLOTS: usize = 3;
 /// Material slot of water.
 pub const WATER: u32 = 0;
-/// Material slot of soil (reserved: its passes land with the soil model).
+/// Material slot of soil: elasto-plastic, with a full stress tensor in its [`Soil`] record.
 pub const SOIL: u32 = 1;
 /// Material slot of air (reserved: its passes land with the air model).
 pub const AIR: u32 = 2;
@@ -51,13 +51,13 @@ pub struct Rate {
     pub _pad: f32,
 }
 
-/// Constants of one material slot. 32 bytes.
+/// Constants of one material slot. 64 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialParams {
     /// Reference density (kg/m^3).
     pub rho0: f32,
-    /// Numerical sound speed (m/s).
+    /// Numerical sound speed (m/s); for soil the elastic P-wave speed sqrt((K + 4G/3) / rho0).
     pub c0: f32,
     /// Tait stiffness B = rho0 c0^2 / gamma (Pa).
     pub stiffness: f32,
@@ -65,7 +65,49 @@ pub struct MaterialParams {
     pub alpha: f32,
     /// delta-SPH density diffusion coefficient (0 disables it).
     pub delta: f32,
+    /// Soil: bulk modulus K (Pa).
+    pub bulk: f32,
+    /// Soil: shear modulus G (Pa).
+    pub shear: f32,
+    /// Soil: Drucker-Prager friction coefficient alpha_phi = tan(phi) / sqrt(9 + 12 tan^2 phi).
+    pub alpha_phi: f32,
+    /// Soil: Drucker-Prager cohesion term k_c = 3 c / sqrt(9 + 12 tan^2 phi) (Pa).
+    pub k_c: f32,
+    /// Soil: dilatancy coefficient alpha_psi, as alpha_phi with the dilatancy angle.
+    pub alpha_psi: f32,
+    /// Soil: artificial stress coefficient epsilon (Gray et al. 2001; 0 disables it).
+    pub art_stress: f32,
+    /// Soil: 1 / W(dx), the artificial stress's reference kernel value.
+    pub inv_w_dx: f32,
+    /// Mass-proportional damping rate (1/s): acceleration -damping v (0 for none).
+    pub damping: f32,
     pub _pad: [f32; 3],
+}
+
+/// Stress state of a soil particle (and, on walls, the stress and velocity extrapolated from
+/// the soil). 48 bytes. Stresses are tension-positive, Pa.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Soil {
+    /// sigma_xx, sigma_yy, sigma_xy, sigma_zz (plane strain keeps sigma_zz).
+    pub stress: [f32; 4],
+    /// Artificial stress R / rho^2 (xx, yy, xy) from the tensile principal stresses.
+    pub art: [f32; 3],
+    /// Accumulated equivalent plastic shear strain, sum of dlambda / sqrt(3).
+    pub plastic_strain: f32,
+    /// Walls: the mirrored soil velocity (no-slip: -v_f; free-slip: v_f with its normal part
+    /// reversed). Unused on soil particles.
+    pub wall_vel: [f32; 2],
+    /// Maximum (engineering) shear strain rate sqrt((exx - eyy)^2 + (2 exy)^2), 1/s.
+    pub shear_rate: f32,
+    pub _pad: f32,
+}
+
+impl Soil {
+    /// Mean pressure -(sxx + syy + szz) / 3, compression positive.
+    pub fn mean_pressure(&self) -> f32 {
+        -(self.stress[0] + self.stress[1] + self.stress[3]) / 3.0
+    }
 }
 
 /// Uniform parameters of a simulation, written once. 176 bytes.
@@ -140,6 +182,7 @@ pub const BAD_VELOCITY: u32 = 2;
 pub const BAD_DENSITY: u32 = 3;
 pub const BAD_PRESSURE: u32 = 4;
 pub const BAD_OUTSIDE: u32 = 5;
+pub const BAD_STRESS: u32 = 6;
 
 impl Health {
     /// The bad particle and what is wrong with it, if any.
@@ -152,6 +195,7 @@ impl Health {
             BAD_VELOCITY => "non-finite velocity",
             BAD_DENSITY => "non-finite or non-positive density",
             BAD_PRESSURE => "non-finite pressure",
+            BAD_STRESS => "non-finite stress",
             _ => "position outside the domain",
         };
         Some(((self.bad / 8) as usize, what))

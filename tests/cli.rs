@@ -132,11 +132,11 @@ fn more_particles_than_the_adapter_allows_is_a_clear_error() {
         max_storage_buffer_binding_size: 64 * 1024,
         ..wgpu::Limits::default()
     };
-    let msg = sph3::gpu::check_limits(&params, &limits, "tiny")
+    let msg = sph3::gpu::check_limits(&params, 1, &limits, "tiny")
         .unwrap_err()
         .to_string();
     assert_mentions(&msg, &["bodies", "particles", "tiny", "particle_spacing"]);
-    assert!(sph3::gpu::check_limits(&params, &wgpu::Limits::default(), "big").is_ok());
+    assert!(sph3::gpu::check_limits(&params, 1, &wgpu::Limits::default(), "big").is_ok());
 }
 
 #[test]

@@ -7,7 +7,7 @@ use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
 use sph3::kernel::eos_pressure;
 use sph3::schedule::Pass;
-use sph3::state::{Health, Particle, Rate, is_wall};
+use sph3::state::{Health, Particle, Rate, SOIL, Soil, is_wall};
 
 const HASH: [Pass; 5] = [
     Pass::ClearCells,
@@ -358,5 +358,156 @@ fn kick_and_drift_match() {
             &particle_floats(&cpu.particles),
             1e-5,
         );
+    }
+}
+
+/// A mixed scene for the soil kernels: the granular-collapse column (with some cohesion, so
+/// elastic, cone and apex returns all occur) beside a water pool, jittered, with random
+/// velocities and random stresses (some tensile) and artificial stresses, hashed, walls updated.
+fn soil_state() -> (sph3::Scene, CpuBackend) {
+    let scene = common::case_with("granular_collapse", |v| {
+        v["particle_spacing"] = serde_json::json!(0.005);
+        v["materials"]["rods"]["cohesion"] = serde_json::json!(300.0);
+        v["materials"]["rods"]["dilatancy_angle"] = serde_json::json!(5.0);
+        v["materials"]["rods"]["damping"] = serde_json::json!(2.0);
+        v["materials"]["water"] = serde_json::json!({ "kind": "water", "density": 1000.0 });
+        v["bodies"].as_array_mut().unwrap().push(serde_json::json!({
+            "material": "water",
+            "rectangle": { "min": [0.3, 0.0], "max": [0.4, 0.05] },
+            "hydrostatic": true
+        }));
+        v["walls"][0]["slip"] = serde_json::json!("free");
+        v["walls"].as_array_mut().unwrap().push(serde_json::json!({
+            "rectangle": { "min": [0.45, 0.0], "max": [0.47, 0.04] }, "slip": "no_slip"
+        }));
+    });
+    let mut cpu = CpuBackend::new(&scene);
+    let mut rng = common::Lcg(11);
+    let dx = scene.dx as f32;
+    let mats = cpu.params.materials;
+    for (i, p) in cpu.particles.iter_mut().enumerate() {
+        if is_wall(p.phase) {
+            continue;
+        }
+        p.pos[0] += 0.3 * dx * rng.next();
+        p.pos[1] += 0.3 * dx * rng.next();
+        p.vel = [0.5 * rng.next(), 0.5 * rng.next()];
+        p.rho *= 1.0 + 0.01 * rng.next();
+        if p.phase == SOIL {
+            let s = &mut cpu.soil[i];
+            for k in 0..4 {
+                s.stress[k] += 800.0 * rng.next();
+            }
+            s.stress[2] = 600.0 * rng.next();
+            if i % 7 == 0 {
+                // Far past the apex (I1 = k_c / alpha_phi = 2.5 kPa): cut off.
+                s.stress = [3000.0, 2500.0, 100.0, 2800.0];
+            }
+            if rng.next() > 0.5 {
+                s.art = [1e-4 * rng.next(), 1e-4 * rng.next(), 1e-4 * rng.next()];
+            }
+            p.p = s.mean_pressure();
+        } else {
+            p.p = eos_pressure(p.rho, &mats[p.phase as usize]);
+        }
+    }
+    cpu.control.target = 1.0;
+    cpu.control.dt = 2e-5;
+    for pass in HASH {
+        cpu.run_pass(pass);
+    }
+    cpu.run_pass(Pass::WallState);
+    cpu.run_pass(Pass::WallStress);
+    cpu.run_pass(Pass::Momentum);
+    (scene, cpu)
+}
+
+fn soil_floats(s: &[Soil]) -> Vec<f32> {
+    s.iter()
+        .flat_map(|s| {
+            [
+                s.stress[0],
+                s.stress[1],
+                s.stress[2],
+                s.stress[3],
+                s.art[0] * 1e7,
+                s.art[1] * 1e7,
+                s.art[2] * 1e7,
+                s.plastic_strain,
+                s.wall_vel[0],
+                s.wall_vel[1],
+                s.shear_rate,
+            ]
+        })
+        .collect()
+}
+
+/// Every pass that reads or writes the soil records agrees with its twin on a mixed
+/// soil-water scene, and the soil state there exercises what it should.
+#[test]
+fn soil_passes_match() {
+    let Some(ctx) = common::gpu() else {
+        return;
+    };
+    let (scene, base) = soil_state();
+    let mut gpu = GpuBackend::new(&scene, ctx).unwrap();
+    for pass in [
+        Pass::WallStress,
+        Pass::Momentum,
+        Pass::SoilStress,
+        Pass::Drift,
+        Pass::HealthPartial,
+    ] {
+        let mut cpu = base.clone();
+        gpu.load_from(&cpu);
+        gpu.run_pass(pass).unwrap();
+        cpu.run_pass(pass);
+        let what = pass.name();
+        let g = gpu.read::<Soil>("soil").unwrap();
+        assert_close(
+            &format!("{what} soil"),
+            &soil_floats(&g),
+            &soil_floats(&cpu.soil),
+            2e-4,
+        );
+        let g = gpu.read::<Rate>("rates").unwrap();
+        let (g, c) = (rate_floats(&g), rate_floats(&cpu.rates));
+        assert_close(&format!("{what} rates"), &g, &c, 1e-4);
+        let g = gpu.read::<Particle>("particles").unwrap();
+        let (g, c) = (particle_floats(&g), particle_floats(&cpu.particles));
+        assert_close(&format!("{what} particles"), &g, &c, 1e-5);
+        let g = gpu.read::<Health>("health_partials").unwrap();
+        let (g, c) = (health_floats(&g), health_floats(&cpu.health_partials));
+        assert_close(&format!("{what} health"), &g, &c, 1e-5);
+        if pass == Pass::SoilStress {
+            // Elastic states and returns both occurred, and every state set past the apex was
+            // cut off to it or below.
+            let m = cpu.params.materials[SOIL as usize];
+            let apex = m.k_c / m.alpha_phi;
+            let soil: Vec<_> = (0..cpu.particles.len())
+                .filter(|&i| cpu.particles[i].phase == SOIL)
+                .map(|i| (i, base.soil[i].plastic_strain, cpu.soil[i]))
+                .collect();
+            let yielded = soil
+                .iter()
+                .filter(|(_, p0, s)| s.plastic_strain > *p0)
+                .count();
+            assert!(
+                yielded > 0 && yielded < soil.len(),
+                "{yielded} of {} yielded",
+                soil.len()
+            );
+            for (i, _, s) in soil.iter().filter(|(i, _, _)| i % 7 == 0) {
+                let i1 = s.stress[0] + s.stress[1] + s.stress[3];
+                assert!(
+                    i1 <= apex * (1.0 + 1e-5),
+                    "particle {i}: I1 {i1} past the apex {apex}"
+                );
+            }
+            assert!(
+                soil.iter().any(|(_, _, s)| s.art != [0.0; 3]),
+                "no artificial stress"
+            );
+        }
     }
 }

@@ -6,7 +6,7 @@ use std::mem::{offset_of, size_of};
 use naga::TypeInner;
 use sph3::gpu::shaders;
 use sph3::state::{
-    self, Control, Health, KERNEL_WENDLAND_C2, MaterialParams, Params, Particle, Rate,
+    self, Control, Health, KERNEL_WENDLAND_C2, MaterialParams, Params, Particle, Rate, Soil,
     WALL_FREE_SLIP, WALL_NO_SLIP,
 };
 
@@ -86,6 +86,25 @@ fn shared_structs_match_rust_layout() {
                 ("stiffness", offset_of!(MaterialParams, stiffness)),
                 ("alpha", offset_of!(MaterialParams, alpha)),
                 ("delta", offset_of!(MaterialParams, delta)),
+                ("bulk", offset_of!(MaterialParams, bulk)),
+                ("shear", offset_of!(MaterialParams, shear)),
+                ("alpha_phi", offset_of!(MaterialParams, alpha_phi)),
+                ("k_c", offset_of!(MaterialParams, k_c)),
+                ("alpha_psi", offset_of!(MaterialParams, alpha_psi)),
+                ("art_stress", offset_of!(MaterialParams, art_stress)),
+                ("inv_w_dx", offset_of!(MaterialParams, inv_w_dx)),
+                ("damping", offset_of!(MaterialParams, damping)),
+            ],
+        ),
+        (
+            "Soil",
+            size_of::<Soil>(),
+            vec![
+                ("stress", offset_of!(Soil, stress)),
+                ("art", offset_of!(Soil, art)),
+                ("plastic_strain", offset_of!(Soil, plastic_strain)),
+                ("wall_vel", offset_of!(Soil, wall_vel)),
+                ("shear_rate", offset_of!(Soil, shear_rate)),
             ],
         ),
         (
@@ -149,6 +168,9 @@ fn shared_constants_match_rust() {
     // momentum.wgsl is assembled with common.wgsl and neighbours.wgsl.
     let expect = [
         ("WG", sph3::params::WORKGROUP),
+        ("WATER", state::WATER),
+        ("SOIL", state::SOIL),
+        ("AIR", state::AIR),
         ("WALL_FREE_SLIP", WALL_FREE_SLIP),
         ("WALL_NO_SLIP", WALL_NO_SLIP),
         ("KERNEL_WENDLAND_C2", KERNEL_WENDLAND_C2),
@@ -159,6 +181,7 @@ fn shared_constants_match_rust() {
         ("BAD_DENSITY", state::BAD_DENSITY),
         ("BAD_PRESSURE", state::BAD_PRESSURE),
         ("BAD_OUTSIDE", state::BAD_OUTSIDE),
+        ("BAD_STRESS", state::BAD_STRESS),
     ];
     for (name, value) in expect {
         let (_, c) = module

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::kernel::{dot, eos_pressure, for_neighbours, hydrostatic_slope, kernel_grad, kernel_w};
-use crate::state::{Control, Params, Particle, Rate, is_wall};
+use crate::state::{Control, Params, Particle, Rate, SOIL, is_wall};
 
 /// Density rate from the kicked velocities, with hydrostatically corrected delta-SPH diffusion.
 pub fn continuity(
@@ -131,6 +131,9 @@ pub fn commit_density(
                 return;
             }
             p.rho = rho;
-            p.p = eos_pressure(rho, &params.materials[p.phase as usize]);
+            // Soil's pressure is its mean stress, not a function of density.
+            if p.phase != SOIL {
+                p.p = eos_pressure(rho, &params.materials[p.phase as usize]);
+            }
         });
 }

@@ -4,8 +4,8 @@
 use crate::kernel::dot;
 use crate::params::WORKGROUP;
 use crate::state::{
-    BAD_DENSITY, BAD_OUTSIDE, BAD_POSITION, BAD_PRESSURE, BAD_VELOCITY, HEALTHY, Health,
-    MaterialParams, Params, Particle, is_wall,
+    BAD_DENSITY, BAD_OUTSIDE, BAD_POSITION, BAD_PRESSURE, BAD_STRESS, BAD_VELOCITY, HEALTHY,
+    Health, MaterialParams, Params, Particle, SOIL, Soil, is_wall,
 };
 
 const WG: usize = WORKGROUP as usize;
@@ -18,7 +18,17 @@ pub fn tait_energy(rho: f32, m: &MaterialParams) -> f32 {
     m.stiffness / m.rho0 * d * d * poly / (6.0 * x)
 }
 
-fn particle_bad(params: &Params, i: usize, p: &Particle) -> u32 {
+/// Elastic strain energy per unit mass of a soil stress, (p^2 / (2 K) + J2 / (2 G)) / rho.
+pub fn soil_energy(s: [f32; 4], rho: f32, m: &MaterialParams) -> f32 {
+    let mean = (s[0] + s[1] + s[3]) / 3.0;
+    let dx = s[0] - mean;
+    let dy = s[1] - mean;
+    let dz = s[3] - mean;
+    let j2 = 0.5 * (dx * dx + dy * dy + dz * dz) + s[2] * s[2];
+    (mean * mean / (2.0 * m.bulk) + j2 / (2.0 * m.shear)) / rho
+}
+
+fn particle_bad(params: &Params, i: usize, p: &Particle, soil: &[Soil]) -> u32 {
     let code = if !(p.pos[0].is_finite() && p.pos[1].is_finite()) {
         BAD_POSITION
     } else if !(p.vel[0].is_finite() && p.vel[1].is_finite()) {
@@ -29,6 +39,8 @@ fn particle_bad(params: &Params, i: usize, p: &Particle) -> u32 {
         BAD_PRESSURE
     } else if (0..2).any(|k| p.pos[k] < params.grid_origin[k] || p.pos[k] > params.domain_max[k]) {
         BAD_OUTSIDE
+    } else if p.phase == SOIL && !soil[i].stress.iter().all(|s| s.is_finite()) {
+        BAD_STRESS
     } else {
         return HEALTHY;
     };
@@ -59,7 +71,12 @@ fn empty() -> Health {
 }
 
 /// One partial per workgroup of particles.
-pub fn health_partial(params: &Params, particles: &[Particle], health_partials: &mut [Health]) {
+pub fn health_partial(
+    params: &Params,
+    particles: &[Particle],
+    soil: &[Soil],
+    health_partials: &mut [Health],
+) {
     let n = params.n_particles as usize;
     for (g, out) in health_partials.iter_mut().enumerate() {
         let mut lanes = [empty(); WG];
@@ -69,7 +86,7 @@ pub fn health_partial(params: &Params, particles: &[Particle], health_partials: 
                 continue;
             }
             let p = &particles[i];
-            lane.bad = particle_bad(params, i, p);
+            lane.bad = particle_bad(params, i, p, soil);
             if lane.bad == HEALTHY {
                 let m = &params.materials[p.phase as usize];
                 let v2 = dot(p.vel, p.vel);
@@ -77,8 +94,12 @@ pub fn health_partial(params: &Params, particles: &[Particle], health_partials: 
                     p.pos[0] - params.grid_origin[0],
                     p.pos[1] - params.grid_origin[1],
                 ];
-                lane.energy =
-                    p.mass * (0.5 * v2 - dot(params.gravity, height) + tait_energy(p.rho, m));
+                let elastic = if p.phase == SOIL {
+                    soil_energy(soil[i].stress, p.rho, m)
+                } else {
+                    tait_energy(p.rho, m)
+                };
+                lane.energy = p.mass * (0.5 * v2 - dot(params.gravity, height) + elastic);
                 lane.max_speed = v2.sqrt();
             }
         }

@@ -3,7 +3,7 @@
 use rayon::prelude::*;
 
 use crate::kernel::eos_pressure;
-use crate::state::{Control, Params, Particle, Rate, is_wall};
+use crate::state::{Control, Params, Particle, Rate, SOIL, Soil, is_wall};
 
 /// v(n+1/2) = v(n-1/2) + a dt for every moving particle.
 pub fn kick(params: &Params, control: &Control, particles: &mut [Particle], rates: &[Rate]) {
@@ -25,8 +25,15 @@ pub fn kick(params: &Params, control: &Control, particles: &mut [Particle], rate
         });
 }
 
-/// x += v dt, rho += drho dt and the pressure from the equation of state.
-pub fn drift(params: &Params, control: &Control, particles: &mut [Particle], rates: &[Rate]) {
+/// x += v dt, rho += drho dt and the pressure from the equation of state (soil: its mean
+/// pressure).
+pub fn drift(
+    params: &Params,
+    control: &Control,
+    particles: &mut [Particle],
+    rates: &[Rate],
+    soil: &[Soil],
+) {
     let dt = control.dt;
     if dt == 0.0 {
         return;
@@ -34,7 +41,8 @@ pub fn drift(params: &Params, control: &Control, particles: &mut [Particle], rat
     particles
         .par_iter_mut()
         .zip(rates.par_iter())
-        .for_each(|(p, rate)| {
+        .enumerate()
+        .for_each(|(i, (p, rate))| {
             if is_wall(p.phase) {
                 return;
             }
@@ -42,6 +50,10 @@ pub fn drift(params: &Params, control: &Control, particles: &mut [Particle], rat
                 p.pos[k] += p.vel[k] * dt;
             }
             p.rho += rate.drho * dt;
-            p.p = eos_pressure(p.rho, &params.materials[p.phase as usize]);
+            p.p = if p.phase == SOIL {
+                soil[i].mean_pressure()
+            } else {
+                eos_pressure(p.rho, &params.materials[p.phase as usize])
+            };
         });
 }

@@ -7,6 +7,7 @@ pub mod health;
 pub mod integrate;
 pub mod momentum;
 pub mod scan;
+pub mod soil;
 pub mod timestep;
 pub mod walls;
 
@@ -16,14 +17,27 @@ use crate::params::{WORKGROUP, params_for};
 use crate::profile::{PassTiming, Profile};
 use crate::scene::Scene;
 use crate::schedule::{HEALTH_PASSES, Pass, step_passes};
-use crate::state::{Control, Health, Params, Particle, Rate};
+use crate::state::{Control, Health, Params, Particle, Rate, Soil};
+
+/// The scene's soil records, or one unused record for a scene without soil (the GPU binds a
+/// buffer of the same length).
+pub fn soil_records(scene: &Scene) -> Vec<Soil> {
+    if scene.soil.is_empty() {
+        vec![Soil::default()]
+    } else {
+        scene.soil.clone()
+    }
+}
 
 /// All state of the CPU backend, laid out as the GPU buffers are.
+#[derive(Clone)]
 pub struct CpuBackend {
     pub params: Params,
     pub control: Control,
     pub particles: Vec<Particle>,
     pub rates: Vec<Rate>,
+    /// Soil records (one per particle with soil in the scene, else one unused record).
+    pub soil: Vec<Soil>,
     pub particle_cell: Vec<u32>,
     pub cell_count: Vec<u32>,
     pub cell_start: Vec<u32>,
@@ -35,6 +49,7 @@ pub struct CpuBackend {
     pub health: Health,
     /// The last state that passed a health check.
     good: Vec<Particle>,
+    good_soil: Vec<Soil>,
     passes: Vec<Pass>,
     dt_bound: f64,
     /// Set while a profile is taken.
@@ -52,6 +67,7 @@ impl CpuBackend {
             control: Control::default(),
             particles: scene.particles.clone(),
             rates: vec![Rate::default(); n],
+            soil: soil_records(scene),
             particle_cell: vec![0; n],
             cell_count: vec![0; cells],
             cell_start: vec![0; cells],
@@ -62,6 +78,7 @@ impl CpuBackend {
             health_partials: vec![Health::default(); n.div_ceil(WORKGROUP as usize).max(1)],
             health: Health::default(),
             good: scene.particles.clone(),
+            good_soil: soil_records(scene),
             passes: step_passes(scene),
             dt_bound: scene.rest_dt_bound(),
             profile: None,
@@ -124,6 +141,7 @@ impl CpuBackend {
                 &self.cell_count,
                 &self.cell_start,
                 &self.sorted,
+                &self.soil,
                 &mut self.rates,
             ),
             Pass::DtPartial => {
@@ -140,9 +158,27 @@ impl CpuBackend {
                 &self.sorted,
                 &mut self.rates,
             ),
-            Pass::Drift => integrate::drift(p, c, &mut self.particles, &self.rates),
+            Pass::WallStress => walls::wall_stress(
+                p,
+                c,
+                &self.particles,
+                &self.cell_count,
+                &self.cell_start,
+                &self.sorted,
+                &mut self.soil,
+            ),
+            Pass::SoilStress => soil::soil_stress(
+                p,
+                c,
+                &self.particles,
+                &self.cell_count,
+                &self.cell_start,
+                &self.sorted,
+                &mut self.soil,
+            ),
+            Pass::Drift => integrate::drift(p, c, &mut self.particles, &self.rates, &self.soil),
             Pass::HealthPartial => {
-                health::health_partial(p, &self.particles, &mut self.health_partials)
+                health::health_partial(p, &self.particles, &self.soil, &mut self.health_partials)
             }
             Pass::HealthFinal => health::health_final(p, &self.health_partials, &mut self.health),
         }
@@ -208,13 +244,18 @@ impl Backend for CpuBackend {
         Ok(self.health)
     }
 
+    fn soil(&mut self) -> Result<Vec<Soil>> {
+        Ok(self.soil.clone())
+    }
+
     fn keep_good(&mut self) -> Result<()> {
         self.good.copy_from_slice(&self.particles);
+        self.good_soil.copy_from_slice(&self.soil);
         Ok(())
     }
 
-    fn last_good(&mut self) -> Result<Vec<Particle>> {
-        Ok(self.good.clone())
+    fn last_good(&mut self) -> Result<(Vec<Particle>, Vec<Soil>)> {
+        Ok((self.good.clone(), self.good_soil.clone()))
     }
 
     fn readback_bytes(&self) -> u64 {

@@ -1,12 +1,13 @@
-//! CPU twin of `shaders/walls.wgsl`: wall pressure, density and velocity from the fluid.
+//! CPU twin of `shaders/walls.wgsl`: wall pressure, density and velocity from the fluid, and
+//! wall stress and velocity from the soil.
 
 use rayon::prelude::*;
 
 use crate::kernel::{eos_density, for_neighbours, kernel_w};
-use crate::state::{Control, Params, Particle, WALL_NO_SLIP, is_wall};
+use crate::state::{AIR, Control, Params, Particle, SOIL, Soil, WALL_NO_SLIP, WATER, is_wall};
 
 fn is_fluid(phase: u32) -> bool {
-    phase == 0 || phase == 2
+    phase == WATER || phase == AIR
 }
 
 /// Extrapolates pressure (Adami et al. 2012), density and no-slip velocity onto wall particles.
@@ -67,5 +68,126 @@ pub fn wall_state(
         particles[i].p = p;
         particles[i].rho = eos_density(p, &params.materials[0]);
         particles[i].vel = v;
+    }
+}
+
+/// Reflection of a 2D stress (xx, yy, xy) across the plane of unit normal `n`: M sigma M,
+/// M = I - 2 n n^T.
+pub fn reflect_stress(s: [f32; 3], n: [f32; 2]) -> [f32; 3] {
+    let t = [s[0] * n[0] + s[2] * n[1], s[2] * n[0] + s[1] * n[1]];
+    let nn = n[0] * t[0] + n[1] * t[1];
+    [
+        s[0] - 4.0 * n[0] * t[0] + 4.0 * nn * n[0] * n[0],
+        s[1] - 4.0 * n[1] * t[1] + 4.0 * nn * n[1] * n[1],
+        s[2] - 2.0 * (n[0] * t[1] + n[1] * t[0]) + 4.0 * nn * n[0] * n[1],
+    ]
+}
+
+/// Mirrors the soil's Shepard-mean stress and velocity onto wall particles: no-slip walls take
+/// sigma_f and -v_f, free-slip walls their reflections across the wall plane (normal: the mean
+/// of x_w - x_j), then the isotropic hydrostatic correction.
+pub fn wall_stress(
+    params: &Params,
+    control: &Control,
+    particles: &[Particle],
+    cell_count: &[u32],
+    cell_start: &[u32],
+    sorted: &[u32],
+    soil: &mut [Soil],
+) {
+    if control.done() {
+        return;
+    }
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    let read: &[Soil] = soil;
+    let updates: Vec<(usize, [f32; 4], [f32; 2])> = (0..particles.len())
+        .into_par_iter()
+        .filter(|&i| is_wall(particles[i].phase))
+        .map(|i| {
+            let pi = particles[i];
+            let mut sum_w = 0.0f32;
+            let mut sum_sw = [0.0f32; 4];
+            let mut sum_rw = [0.0f32; 2];
+            let mut sum_rho_r = [0.0f32; 2];
+            let mut sum_vw = [0.0f32; 2];
+            for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+                let pj = particles[j];
+                if pj.phase != SOIL {
+                    return;
+                }
+                let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+                let r2 = r[0] * r[0] + r[1] * r[1];
+                if r2 >= support2 {
+                    return;
+                }
+                let w = kernel_w(r2.sqrt(), h, params.kernel_norm, params.kernel);
+                sum_w += w;
+                for (sum, s) in sum_sw.iter_mut().zip(read[j].stress) {
+                    *sum += s * w;
+                }
+                for k in 0..2 {
+                    sum_rw[k] += r[k] * w;
+                    sum_rho_r[k] += pj.rho * w * r[k];
+                    sum_vw[k] += pj.vel[k] * w;
+                }
+            });
+            let mut stress = [0.0f32; 4];
+            let mut v = [0.0f32; 2];
+            if sum_w > 0.0 {
+                let g = params.gravity;
+                let gr = (g[0] * sum_rho_r[0] + g[1] * sum_rho_r[1]) / sum_w;
+                let mut sf = sum_sw.map(|s| s / sum_w);
+                let vf = [sum_vw[0] / sum_w, sum_vw[1] / sum_w];
+                if pi.phase == WALL_NO_SLIP {
+                    v = [-vf[0], -vf[1]];
+                } else {
+                    let len = (sum_rw[0] * sum_rw[0] + sum_rw[1] * sum_rw[1]).sqrt();
+                    let n = if len > 0.0 {
+                        [sum_rw[0] / len, sum_rw[1] / len]
+                    } else {
+                        [0.0; 2]
+                    };
+                    let vn = vf[0] * n[0] + vf[1] * n[1];
+                    v = [vf[0] - 2.0 * vn * n[0], vf[1] - 2.0 * vn * n[1]];
+                    let m = reflect_stress([sf[0], sf[1], sf[2]], n);
+                    sf = [m[0], m[1], m[2], sf[3]];
+                }
+                let iso = [gr, gr, 0.0, gr];
+                for k in 0..4 {
+                    stress[k] = sf[k] - iso[k];
+                }
+            }
+            (i, stress, v)
+        })
+        .collect();
+    for (i, stress, v) in updates {
+        soil[i].stress = stress;
+        soil[i].wall_vel = v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::reflect_stress;
+
+    #[test]
+    fn reflection_flips_the_shear_on_axis_planes_and_keeps_invariants() {
+        let s = [-3.0f32, -5.0, 1.5];
+        for n in [[0.0f32, -1.0], [1.0, 0.0]] {
+            let m = reflect_stress(s, n);
+            assert!((m[0] - s[0]).abs() < 1e-6 && (m[1] - s[1]).abs() < 1e-6);
+            assert!((m[2] + s[2]).abs() < 1e-6, "{m:?}");
+        }
+        let n = [0.6f32, 0.8];
+        let m = reflect_stress(s, n);
+        assert!((m[0] + m[1] - s[0] - s[1]).abs() < 1e-5, "trace");
+        let det = |s: [f32; 3]| s[0] * s[1] - s[2] * s[2];
+        assert!((det(m) - det(s)).abs() < 1e-4, "determinant");
+        // The traction M sigma M n on the plane is sigma's own normal traction, mirrored.
+        let tn = |s: [f32; 3]| [s[0] * n[0] + s[2] * n[1], s[2] * n[0] + s[1] * n[1]];
+        let (a, b) = (tn(s), tn(m));
+        let normal = |t: [f32; 2]| t[0] * n[0] + t[1] * n[1];
+        assert!((normal(a) - normal(b)).abs() < 1e-5);
     }
 }

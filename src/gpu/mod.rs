@@ -18,7 +18,7 @@ use crate::params::{WORKGROUP, params_for};
 use crate::profile::{PassTiming, Profile};
 use crate::scene::Scene;
 use crate::schedule::{HEALTH_PASSES, Pass, step_passes};
-use crate::state::{Control, Health, Params, Particle, Rate};
+use crate::state::{Control, Health, Params, Particle, Rate, Soil};
 use shaders::Access;
 
 /// Most steps recorded into one command buffer.
@@ -49,9 +49,11 @@ pub struct GpuBackend {
     profiler: Option<Profiler>,
 }
 
-/// Buffers and the element size of each: (name, bytes per element, elements).
-fn buffer_plan(p: &Params) -> Vec<(&'static str, u64, u64)> {
+/// Buffers and the element size of each: (name, bytes per element, elements). `soil` records
+/// are one per particle in a scene with soil, else a single unused one.
+fn buffer_plan(p: &Params, soil: u64) -> Vec<(&'static str, u64, u64)> {
     let n = p.n_particles.max(1) as u64;
+    let soil_bytes = std::mem::size_of::<Soil>() as u64;
     let cells = p.n_cells.max(1) as u64;
     vec![
         ("control", 16, 1),
@@ -68,6 +70,8 @@ fn buffer_plan(p: &Params) -> Vec<(&'static str, u64, u64)> {
         ("health", 16, 1),
         // The last state that passed a health check (copied on the device, bound to no kernel).
         ("particles_good", std::mem::size_of::<Particle>() as u64, n),
+        ("soil", soil_bytes, soil),
+        ("soil_good", soil_bytes, soil),
     ]
 }
 
@@ -88,6 +92,8 @@ fn entry(pass: Pass) -> (&'static str, &'static str, Over) {
         Pass::NormalizeDensity => ("density", "normalize_density", Over::Particles),
         Pass::CommitDensity => ("density", "commit_density", Over::Particles),
         Pass::WallState => ("walls", "wall_state", Over::Particles),
+        Pass::WallStress => ("walls", "wall_stress", Over::Particles),
+        Pass::SoilStress => ("soil", "soil_stress", Over::Particles),
         Pass::Momentum => ("momentum", "momentum", Over::Particles),
         Pass::DtPartial => ("timestep", "dt_partial", Over::Particles),
         Pass::DtFinal => ("timestep", "dt_final", Over::One),
@@ -129,11 +135,16 @@ fn layout_entry(binding: u32, access: Access) -> wgpu::BindGroupLayoutEntry {
 }
 
 /// Fails with the field to change when a buffer of the scene exceeds the adapter's limits.
-pub fn check_limits(params: &Params, limits: &wgpu::Limits, adapter: &str) -> Result<()> {
+pub fn check_limits(
+    params: &Params,
+    soil: u64,
+    limits: &wgpu::Limits,
+    adapter: &str,
+) -> Result<()> {
     let max_binding = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size);
-    for (name, elem, count) in buffer_plan(params) {
+    for (name, elem, count) in buffer_plan(params, soil) {
         let bytes = elem * count;
         if bytes > max_binding {
             let (field, what) = if name.starts_with("cell") {
@@ -160,13 +171,14 @@ impl GpuBackend {
     /// Uploads the scene to the device and builds every pipeline it needs.
     pub fn new(scene: &Scene, ctx: GpuContext) -> Result<Self> {
         let params = params_for(scene);
-        check_limits(&params, &ctx.limits, &ctx.info.name)?;
+        let soil = crate::cpu::soil_records(scene);
+        check_limits(&params, soil.len() as u64, &ctx.limits, &ctx.info.name)?;
         let device = &ctx.device;
         let usage = wgpu::BufferUsages::STORAGE
             | wgpu::BufferUsages::COPY_DST
             | wgpu::BufferUsages::COPY_SRC;
         let mut buffers = HashMap::new();
-        for (name, elem, count) in buffer_plan(&params) {
+        for (name, elem, count) in buffer_plan(&params, soil.len() as u64) {
             let buf = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(name),
                 size: elem * count,
@@ -262,6 +274,8 @@ impl GpuBackend {
         };
         gpu.write("particles", bytemuck::cast_slice(&scene.particles));
         gpu.write("particles_good", bytemuck::cast_slice(&scene.particles));
+        gpu.write("soil", bytemuck::cast_slice(&soil));
+        gpu.write("soil_good", bytemuck::cast_slice(&soil));
         gpu.ctx.check()?;
         Ok(gpu)
     }
@@ -336,6 +350,7 @@ impl GpuBackend {
         self.write("control", bytemuck::bytes_of(&cpu.control));
         self.write("particles", bytemuck::cast_slice(&cpu.particles));
         self.write("rates", bytemuck::cast_slice(&cpu.rates));
+        self.write("soil", bytemuck::cast_slice(&cpu.soil));
         self.write("particle_cell", bytemuck::cast_slice(&cpu.particle_cell));
         self.write("sorted", bytemuck::cast_slice(&cpu.sorted));
         self.write("rho_scratch", bytemuck::cast_slice(&cpu.rho_scratch));
@@ -616,24 +631,24 @@ impl Backend for GpuBackend {
         Ok(self.read::<Health>("health")?[0])
     }
 
+    fn soil(&mut self) -> Result<Vec<Soil>> {
+        self.read::<Soil>("soil")
+    }
+
     fn keep_good(&mut self) -> Result<()> {
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
-        let bytes = self.buffers["particles"].size();
-        enc.copy_buffer_to_buffer(
-            &self.buffers["particles"],
-            0,
-            &self.buffers["particles_good"],
-            0,
-            bytes,
-        );
+        for (from, to) in [("particles", "particles_good"), ("soil", "soil_good")] {
+            let bytes = self.buffers[from].size();
+            enc.copy_buffer_to_buffer(&self.buffers[from], 0, &self.buffers[to], 0, bytes);
+        }
         self.ctx.queue.submit([enc.finish()]);
         Ok(())
     }
 
-    fn last_good(&mut self) -> Result<Vec<Particle>> {
+    fn last_good(&mut self) -> Result<(Vec<Particle>, Vec<Soil>)> {
         let mut v = self.read::<Particle>("particles_good")?;
         v.truncate(self.params.n_particles as usize);
-        Ok(v)
+        Ok((v, self.read::<Soil>("soil_good")?))
     }
 
     fn readback_bytes(&self) -> u64 {

@@ -48,6 +48,11 @@ pub const KERNELS: &[(&str, &str, Prelude)] = &[
         Prelude::Neighbours,
     ),
     (
+        "soil",
+        include_str!("../../shaders/soil.wgsl"),
+        Prelude::Neighbours,
+    ),
+    (
         "timestep",
         include_str!("../../shaders/timestep.wgsl"),
         Prelude::Common,

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::scene::Scene;
-use crate::state::{AIR, Particle, SOIL, WATER, is_wall};
+use crate::state::{AIR, Particle, SOIL, Soil, WATER, is_wall};
 
 /// What colours the particles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -15,6 +15,10 @@ pub enum RenderField {
     Pressure,
     Speed,
     Density,
+    /// Soil's accumulated plastic strain (other materials in their colour).
+    PlasticStrain,
+    /// Soil's max shear strain rate, the paper's Fig. 9 field.
+    ShearRate,
 }
 
 impl RenderField {
@@ -25,6 +29,8 @@ impl RenderField {
             "pressure" | "p" => RenderField::Pressure,
             "speed" => RenderField::Speed,
             "density" | "rho" => RenderField::Density,
+            "plastic_strain" => RenderField::PlasticStrain,
+            "shear_rate" | "shear_strain_rate" => RenderField::ShearRate,
             _ => return None,
         })
     }
@@ -36,16 +42,22 @@ impl RenderField {
             RenderField::Pressure => "pressure",
             RenderField::Speed => "speed",
             RenderField::Density => "density",
+            RenderField::PlasticStrain => "plastic_strain",
+            RenderField::ShearRate => "shear_rate",
         }
     }
 
-    fn value(self, p: &Particle) -> f32 {
-        match self {
-            RenderField::Material => p.phase as f32,
+    /// The field's value at a particle, None where the particle does not carry it (drawn in
+    /// its material's colour).
+    fn value(self, p: &Particle, soil: Option<&Soil>) -> Option<f32> {
+        Some(match self {
+            RenderField::Material => return None,
             RenderField::Pressure => p.p,
             RenderField::Speed => (p.vel[0] * p.vel[0] + p.vel[1] * p.vel[1]).sqrt(),
             RenderField::Density => p.rho,
-        }
+            RenderField::PlasticStrain => soil.filter(|_| p.phase == SOIL)?.plastic_strain,
+            RenderField::ShearRate => soil.filter(|_| p.phase == SOIL)?.shear_rate,
+        })
     }
 }
 
@@ -161,8 +173,15 @@ fn material_colour(phase: u32) -> [u8; 3] {
     }
 }
 
-/// Draws the particles of `scene`'s domain `width` pixels wide.
-pub fn render(scene: &Scene, particles: &[Particle], field: RenderField, width: usize) -> Image {
+/// Draws the particles of `scene`'s domain `width` pixels wide; `soil` holds one record per
+/// particle, or none in a scene without soil.
+pub fn render(
+    scene: &Scene,
+    particles: &[Particle],
+    soil: &[Soil],
+    field: RenderField,
+    width: usize,
+) -> Image {
     let d = &scene.domain;
     let (w_m, h_m) = (d.max[0] - d.min[0], d.max[1] - d.min[1]);
     let scale = width as f64 / w_m;
@@ -173,20 +192,24 @@ pub fn render(scene: &Scene, particles: &[Particle], field: RenderField, width: 
     };
     let plot_h = (h_m * scale).ceil() as usize;
     let mut img = Image::new(width, plot_h + bar);
-    let moving = particles.iter().filter(|p| !is_wall(p.phase));
-    let (lo, hi) = moving
-        .map(|p| field.value(p))
+    let value = |i: usize| {
+        let p = &particles[i];
+        (!is_wall(p.phase))
+            .then(|| field.value(p, soil.get(i)))
+            .flatten()
+    };
+    let (lo, hi) = (0..particles.len())
+        .filter_map(value)
         .filter(|v| v.is_finite())
         .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
     let span = if hi > lo { hi - lo } else { 1.0 };
     let r = 0.5 * scene.dx * scale;
-    for p in particles {
-        let c = if is_wall(p.phase) || field == RenderField::Material {
-            material_colour(p.phase)
-        } else {
-            ramp((field.value(p) - lo) / span)
+    for (i, p) in particles.iter().enumerate() {
+        let c = match value(i) {
+            Some(v) => ramp((v - lo) / span),
+            None => material_colour(p.phase),
         };
         let x = (p.pos[0] as f64 - d.min[0]) * scale;
         let y = (d.max[1] - p.pos[1] as f64) * scale;
