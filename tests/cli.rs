@@ -14,7 +14,12 @@ fn case_json(name: &str) -> serde_json::Value {
 
 /// The error message for the dam break case after `edit`.
 fn error_after(edit: impl FnOnce(&mut serde_json::Value)) -> String {
-    let mut v = case_json("dam_break");
+    error_in("dam_break", edit)
+}
+
+/// The error message for `cases/<name>.json` after `edit`.
+fn error_in(name: &str, edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v = case_json(name);
     edit(&mut v);
     match parse_scene(&v.to_string(), "case.json") {
         Ok(_) => panic!("accepted a malformed case"),
@@ -100,8 +105,8 @@ fn typos_and_bad_kinds_are_named() {
     assert_mentions(&msg, &["run", "end_tme"]);
     let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("lava"));
     assert_mentions(&msg, &["materials.water.kind", "lava"]);
-    let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("soil"));
-    assert_mentions(&msg, &["materials.water.kind", "soil", "not available"]);
+    let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("air"));
+    assert_mentions(&msg, &["materials.water.kind", "air", "not available"]);
     let msg = error_after(|v| v["run"]["cfl"] = serde_json::json!(4.5));
     assert_mentions(&msg, &["run.cfl", "4.5"]);
     let msg = error_after(|v| v["bodies"][0]["velocity"] = serde_json::json!([1.0]));
@@ -112,6 +117,51 @@ fn typos_and_bad_kinds_are_named() {
     assert_mentions(&msg, &["smoothing_ratio", "3"]);
     let msg = error_after(|v| v["bodies"][0]["polygon"] = serde_json::json!([[0.0, 0.0]]));
     assert_mentions(&msg, &["bodies[0]", "exactly one shape"]);
+}
+
+#[test]
+fn bad_soil_parameters_are_named_with_their_values() {
+    let soil = |field: &str, value: serde_json::Value| {
+        let field = field.to_string();
+        error_in("granular_collapse", move |v| {
+            v["materials"]["rods"][field.as_str()] = value
+        })
+    };
+    let msg = soil("friction_angle", serde_json::json!(65.0));
+    assert_mentions(&msg, &["materials.rods.friction_angle", "0..=60", "65"]);
+    let msg = soil("friction_angle", serde_json::json!(-1.0));
+    assert_mentions(&msg, &["materials.rods.friction_angle", "-1"]);
+    let msg = soil("poisson_ratio", serde_json::json!(0.5));
+    assert_mentions(&msg, &["materials.rods.poisson_ratio", "0.5"]);
+    let msg = soil("bulk_modulus", serde_json::json!(-7e5));
+    assert_mentions(&msg, &["materials.rods.bulk_modulus", "-700000"]);
+    let msg = soil("youngs_modulus", serde_json::json!(1e6));
+    assert_mentions(&msg, &["materials.rods", "exactly two of"]);
+    let msg = soil("cohesion", serde_json::json!(-5.0));
+    assert_mentions(&msg, &["materials.rods.cohesion", "-5"]);
+    let msg = soil("dilatancy_angle", serde_json::json!(30.0));
+    assert_mentions(&msg, &["materials.rods.dilatancy_angle", "30"]);
+    let msg = soil("sound_speed", serde_json::json!(50.0));
+    assert_mentions(&msg, &["materials.rods.sound_speed", "moduli"]);
+    let msg = soil("initial_stress", serde_json::json!("prestressed"));
+    assert_mentions(&msg, &["materials.rods.initial_stress", "prestressed"]);
+    let msg = error_in("granular_collapse", |v| {
+        v["materials"]["rods"]
+            .as_object_mut()
+            .unwrap()
+            .remove("friction_angle");
+    });
+    assert_mentions(&msg, &["materials.rods.friction_angle", "missing"]);
+    let msg = error_after(|v| v["materials"]["water"]["friction_angle"] = serde_json::json!(30));
+    assert_mentions(&msg, &["materials.water.friction_angle", "soil only"]);
+    let msg = error_in("granular_collapse", |v| {
+        v["bodies"][0]["hydrostatic"] = serde_json::json!(true)
+    });
+    assert_mentions(&msg, &["bodies[0].hydrostatic", "initial_stress"]);
+    let msg = error_in("granular_collapse", |v| {
+        v["observers"][1].as_object_mut().unwrap().remove("x");
+    });
+    assert_mentions(&msg, &["observers[1].x", "missing"]);
 }
 
 #[test]

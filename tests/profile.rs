@@ -1,5 +1,6 @@
 //! The profile proves the pass skipping: a scene runs exactly the passes its schedule derives
-//! (no walls: no wall pass; no density filter: no normalisation), every step runs each of them,
+//! (no walls: no wall pass; no density filter: no normalisation; water only: no soil pass; soil
+//! only: no water pressure pass), every step runs each of them,
 //! and with observers and frames off a GPU run reads back nothing but the 16-byte interval
 //! checks and clocks. Both backends.
 
@@ -61,6 +62,9 @@ fn a_water_scene_runs_only_its_passes() {
         let scene = small_dam_break(|_| {});
         let passes = step_passes(&scene);
         assert!(passes.contains(&Pass::WallState) && passes.contains(&Pass::NormalizeDensity));
+        for soil in [Pass::WallStress, Pass::SoilStress] {
+            assert!(!passes.contains(&soil), "{soil:?} scheduled for water");
+        }
         let s = run(scene, backend, false, "full");
         check_profile(&s, &passes, backend);
     }
@@ -102,4 +106,23 @@ fn output_off_reads_back_only_the_interval_checks() {
     // With observers and frames, every interval reads the particles.
     let on = run(small_dam_break(|_| {}), BackendChoice::Gpu, true, "on");
     assert!(on.readback_bytes >= particle_bytes * (on.health_checks - 1));
+}
+
+#[test]
+fn a_soil_scene_runs_no_water_pressure_pass() {
+    for backend in common::backends() {
+        let scene = common::case_with("granular_collapse", |v| {
+            v["particle_spacing"] = json!(0.01);
+            v["run"]["end_time"] = json!(0.005);
+            v["run"]["output_interval"] = json!(0.0025);
+        });
+        let passes = step_passes(&scene);
+        assert!(passes.contains(&Pass::WallStress) && passes.contains(&Pass::SoilStress));
+        assert!(
+            !passes.contains(&Pass::WallState),
+            "the water wall pressure pass is scheduled for soil"
+        );
+        let s = run(scene, backend, false, "soil");
+        check_profile(&s, &passes, backend);
+    }
 }
