@@ -1,20 +1,24 @@
 //! Run time against error: the dam break (RMS of Z = x_front / a against Martin & Moyce for
-//! T <= 3, and against this solver's finest run) and the hydrostatic tank (bulk pressure RMS
-//! error at t sqrt(g/H) = 10, as a fraction of rho0 g H), over a resolution sweep (a factor
-//! 4 from end to end) and a CFL sweep, on both backends. Writes `docs/accuracy.csv` and one
+//! T <= 3, and against this solver's finest run), the hydrostatic tank (bulk pressure RMS
+//! error at t sqrt(g/H) = 10, as a fraction of rho0 g H) and the granular collapse (final
+//! run-out at t = 1 s against the experimental band's centre, 0.32 m, and against the finest
+//! run, as fractions of 0.32 m), over a resolution sweep (a factor 4 from end to end) and a CFL
+//! sweep, on both backends. Writes `docs/accuracy.csv` and one
 //! log-log plot of error against wall time per case, `docs/accuracy_<case>.svg`.
 //!
 //! `cargo bench --bench accuracy` (add `-- --cpu-only` to skip the GPU, `-- --plot-only` to
-//! redraw the plots from the CSV).
+//! redraw the plots from the CSV, `-- --only CASE` to rerun one case and keep the CSV's rows
+//! of the others).
 
 mod common;
 
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use common::{A, G, H, case, tank_bulk_error};
+use common::{A, G, H, H0, RUNOUT, case, tank_bulk_error};
 use sph3::observe::front;
 use sph3::output::plot::{Series, loglog_slope, loglog_svg};
+use sph3::state::SOIL;
 use sph3::{BackendChoice, Scene, Simulation};
 
 /// Martin & Moyce points with T <= 3, both series: (T, Z).
@@ -34,15 +38,18 @@ struct Row {
     case: &'static str,
     backend: &'static str,
     adapter: String,
-    /// a / dx (dam break) or H / dx (tank).
+    /// a / dx (dam break), H / dx (tank) or H0 / dx (granular collapse).
     resolution: f64,
     dx: f64,
     cfl: f64,
     particles: usize,
     steps: u64,
     wall_s: f64,
+    /// Particle-steps per second as measured (rows read back from the CSV keep theirs).
+    rate: f64,
     error: f64,
-    /// Dam break: Z(T) at the reference times, for the error against the finest run.
+    /// Dam break: Z(T) at the reference times; granular collapse: run-out / 0.32 m; for the
+    /// error against the finest run.
     fronts: Vec<f64>,
     error_vs_finest: Option<f64>,
 }
@@ -99,6 +106,7 @@ fn dam_break(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
         particles: scene.moving_count(),
         steps: sim.steps().unwrap(),
         wall_s,
+        rate: scene.moving_count() as f64 * sim.steps().unwrap() as f64 / wall_s,
         error,
         fronts,
         error_vs_finest: None,
@@ -127,8 +135,40 @@ fn tank(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
         particles: scene.moving_count(),
         steps: sim.steps().unwrap(),
         wall_s,
+        rate: scene.moving_count() as f64 * sim.steps().unwrap() as f64 / wall_s,
         error: tank_bulk_error(&scene, &ps),
         fronts: Vec::new(),
+        error_vs_finest: None,
+    })
+}
+
+fn granular(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
+    let scene = case("granular_collapse", |v| {
+        let dx = H0 / resolution;
+        v["particle_spacing"] = serde_json::json!(dx);
+        v["run"]["cfl"] = serde_json::json!(cfl);
+        v["domain"]["min"] = serde_json::json!([-4.0 * dx, -4.0 * dx]);
+        v["domain"]["max"][0] = serde_json::json!(0.7 + 4.0 * dx);
+    });
+    let mut sim = start(&scene, backend)?;
+    let clock = Instant::now();
+    sim.advance_to(1.0).unwrap();
+    let ps = sim.particles().unwrap();
+    let wall_s = clock.elapsed().as_secs_f64();
+    let runout = front(&scene, &ps, SOIL);
+    Some(Row {
+        case: "granular_collapse",
+        backend: sim.backend_kind(),
+        adapter: sim.adapter(),
+        resolution,
+        dx: scene.dx,
+        cfl,
+        particles: scene.moving_count(),
+        steps: sim.steps().unwrap(),
+        wall_s,
+        rate: scene.moving_count() as f64 * sim.steps().unwrap() as f64 / wall_s,
+        error: (runout - RUNOUT).abs() / RUNOUT,
+        fronts: vec![runout / RUNOUT],
         error_vs_finest: None,
     })
 }
@@ -175,10 +215,10 @@ fn read_csv(path: &str) -> Vec<Row> {
             let (adapter, tail) = rest.split_once("\",").unwrap();
             let h: Vec<&str> = head.split(',').collect();
             let t: Vec<&str> = tail.split(',').collect();
-            let case = if h[0] == "dam_break" {
-                "dam_break"
-            } else {
-                "hydrostatic"
+            let case = match h[0] {
+                "dam_break" => "dam_break",
+                "granular_collapse" => "granular_collapse",
+                _ => "hydrostatic",
             };
             Row {
                 case,
@@ -190,6 +230,7 @@ fn read_csv(path: &str) -> Vec<Row> {
                 particles: t[3].parse().unwrap(),
                 steps: t[4].parse().unwrap(),
                 wall_s: t[5].parse().unwrap(),
+                rate: t[6].parse().unwrap(),
                 error: t[7].parse().unwrap(),
                 fronts: Vec::new(),
                 error_vs_finest: t.get(8).and_then(|v| v.parse().ok()),
@@ -212,22 +253,53 @@ fn main() {
     // Resolutions a factor sqrt(2) apart, 4x from end to end.
     let dam_res = [12.5, 17.7, 25.0, 35.4, 50.0];
     let tank_res = [10.0, 14.1, 20.0, 28.3, 40.0];
-    let mut rows = Vec::new();
-    for &b in &backends {
-        sweep(&mut rows, b, &dam_res, dam_break);
-        sweep(&mut rows, b, &tank_res, tank);
+    let soil_res = [10.0, 14.1, 20.0, 28.3, 40.0];
+    let only = args
+        .iter()
+        .position(|a| a == "--only")
+        .and_then(|k| args.get(k + 1))
+        .map(String::as_str);
+    if let Some(case) = only {
+        let known = ["dam_break", "hydrostatic", "granular_collapse"];
+        assert!(known.contains(&case), "--only {case}: one of {known:?}");
     }
-    // Dam break against the finest CFL-0.2 run of the same backend (self-convergence).
-    for backend in ["cpu", "gpu"] {
+    let mut rows: Vec<Row> = match only {
+        Some(case) => read_csv(&format!("{docs}/accuracy.csv"))
+            .into_iter()
+            .filter(|r| r.case != case)
+            .collect(),
+        None => Vec::new(),
+    };
+    for &b in &backends {
+        if only.is_none_or(|c| c == "dam_break") {
+            sweep(&mut rows, b, &dam_res, dam_break);
+        }
+        if only.is_none_or(|c| c == "hydrostatic") {
+            sweep(&mut rows, b, &tank_res, tank);
+        }
+        if only.is_none_or(|c| c == "granular_collapse") {
+            sweep(&mut rows, b, &soil_res, granular);
+        }
+    }
+    // Dam break and granular collapse against the finest CFL-0.2 run of the same backend
+    // (self-convergence).
+    for (case, backend) in [
+        ("dam_break", "cpu"),
+        ("dam_break", "gpu"),
+        ("granular_collapse", "cpu"),
+        ("granular_collapse", "gpu"),
+    ] {
         let finest = rows
             .iter()
-            .filter(|r| r.case == "dam_break" && r.backend == backend && r.cfl == 0.2)
+            .filter(|r| r.case == case && r.backend == backend && r.cfl == 0.2)
             .max_by(|a, b| a.resolution.total_cmp(&b.resolution))
             .map(|r| r.fronts.clone());
-        let Some(finest) = finest else { continue };
+        let Some(finest) = finest.filter(|f| !f.is_empty()) else {
+            continue;
+        };
         for r in rows
             .iter_mut()
-            .filter(|r| r.case == "dam_break" && r.backend == backend)
+            .filter(|r| r.case == case && r.backend == backend)
         {
             let e = r
                 .fronts
@@ -240,6 +312,13 @@ fn main() {
         }
     }
 
+    // Backend by backend, cases in sweep order (rows kept from the CSV came first).
+    let case_order = |c: &str| {
+        ["dam_break", "hydrostatic", "granular_collapse"]
+            .iter()
+            .position(|k| *k == c)
+    };
+    rows.sort_by_key(|r| (r.backend != "cpu", case_order(r.case)));
     let mut csv = String::from(
         "case,backend,adapter,resolution,dx_m,cfl,particles,steps,wall_s,particle_steps_per_s,error,error_vs_finest\n",
     );
@@ -256,7 +335,7 @@ fn main() {
             r.particles,
             r.steps,
             r.wall_s,
-            r.particles as f64 * r.steps as f64 / r.wall_s,
+            r.rate,
             r.error,
             r.error_vs_finest
                 .map(|e| format!("{e:.6}"))
@@ -280,6 +359,10 @@ fn plot(rows: &[Row], docs: &str) {
             "hydrostatic",
             "bulk pressure RMS error / (rho0 g H) at t* = 10",
         ),
+        (
+            "granular_collapse",
+            "|run-out - 0.32 m| / 0.32 m at t = 1 s (or against the finest run)",
+        ),
     ] {
         let mut series = Vec::new();
         for backend in ["cpu", "gpu"] {
@@ -297,10 +380,11 @@ fn plot(rows: &[Row], docs: &str) {
                 loglog_slope(&pts).map_or("-".into(), |p| format!("{p:.2}"))
             };
             let vs_finest = order(&|r: &Row| r.error_vs_finest.filter(|e| *e > 0.0));
+            let self_converging = case != "hydrostatic";
             println!(
                 "  {case:<12} {backend}: order {} against the reference{}",
                 order(&|r: &Row| Some(r.error)),
-                if case == "dam_break" {
+                if self_converging {
                     format!(", {vs_finest} against the finest run")
                 } else {
                     String::new()
@@ -310,7 +394,7 @@ fn plot(rows: &[Row], docs: &str) {
                 label: format!("{backend}, resolution sweep"),
                 points: res.iter().map(|r| (r.wall_s, r.error)).collect(),
             });
-            if case == "dam_break" {
+            if self_converging {
                 series.push(Series {
                     label: format!("{backend}, against finest"),
                     points: res

@@ -1,10 +1,11 @@
 //! Stability stress, the long parts (the quick ones are `tests/stability.rs`): the hydrostatic
 //! tank to t sqrt(g/H) = 200, and a sweep of the CFL factor up to failure for the dam break
-//! (a/dx = 25, to T = 3) and the tank (to t sqrt(g/H) = 5), on both backends. Every run goes
-//! through `run_case`, so a failure is the solver's own health check stopping it.
+//! (a/dx = 25, to T = 3), the tank (to t sqrt(g/H) = 5) and the granular collapse (H0/dx = 20,
+//! to t = 0.5 s), on both backends. Every run goes through `run_case`, so a failure is the
+//! solver's own health check stopping it.
 //!
 //! `cargo bench --bench stability` (add `-- --cpu-only` to skip the GPU, `-- --sweep-only` to
-//! skip the long tank).
+//! skip the long tank, `-- --only dam_break|tank|granular` for one sweep and no long tank).
 
 mod common;
 
@@ -128,12 +129,36 @@ fn main() {
             v["run"]["end_time"] = serde_json::json!(5.0 * (H / G).sqrt());
         })
     };
+    let granular = |cfl: f64| {
+        case("granular_collapse", |v| {
+            v["particle_spacing"] = serde_json::json!(0.005);
+            v["run"]["cfl"] = serde_json::json!(cfl);
+            v["run"]["end_time"] = serde_json::json!(0.5);
+        })
+    };
+    let only = args
+        .iter()
+        .position(|a| a == "--only")
+        .and_then(|k| args.get(k + 1))
+        .map(String::as_str);
+    let sweeps: [(&str, &dyn Fn(f64) -> Scene); 3] = [
+        ("dam_break", &dam),
+        ("tank", &tank),
+        ("granular", &granular),
+    ];
+    if let Some(o) = only {
+        assert!(
+            sweeps.iter().any(|s| s.0 == o),
+            "--only {o}: dam_break, tank or granular"
+        );
+    }
     println!("CFL sweep (a run is stable when it ends without the solver stopping it):");
     for &b in &backends {
-        cfl_sweep("dam_break", b, &dam);
-        cfl_sweep("tank", b, &tank);
+        for (label, make) in sweeps.iter().filter(|s| only.is_none_or(|o| o == s.0)) {
+            cfl_sweep(label, b, *make);
+        }
     }
-    if !args.iter().any(|a| a == "--sweep-only") {
+    if only.is_none() && !args.iter().any(|a| a == "--sweep-only") {
         for &b in &backends {
             long_tank(b);
         }

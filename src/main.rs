@@ -45,8 +45,9 @@ enum Command {
         /// CPU path) and print count and time per pass at the end; also in summary.json.
         #[arg(long)]
         profile: bool,
-        /// Draw a PNG at every frame time coloured by `material`, `pressure`, `speed` or
-        /// `density` (frames/<case>_<field>_NNNN.png; the last also as <case>_<field>.png).
+        /// Draw a PNG at every frame time coloured by `material`, `pressure`, `speed`,
+        /// `density`, or soil's `plastic_strain` or `shear_rate` (frames/<case>_<field>_NNNN.png;
+        /// the last also as <case>_<field>.png).
         #[arg(long, value_name = "FIELD", value_parser = parse_field)]
         render: Option<RenderField>,
     },
@@ -65,7 +66,7 @@ enum BackendArg {
 
 fn parse_field(name: &str) -> Result<RenderField, String> {
     RenderField::parse(name)
-        .ok_or_else(|| format!("unknown field `{name}`: use material, pressure, speed or density"))
+        .ok_or_else(|| format!("unknown field `{name}`: use material, pressure, speed, density, plastic_strain or shear_rate"))
 }
 
 fn main() -> ExitCode {

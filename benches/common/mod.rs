@@ -1,5 +1,5 @@
 //! Helpers shared by the bench targets: case loading with JSON edits, the reference scales of
-//! the two water cases and the tank's bulk pressure error.
+//! the water and soil cases and the tank's bulk pressure error.
 
 #![allow(dead_code)]
 
@@ -11,6 +11,10 @@ pub const A: f64 = 0.05715;
 /// Depth of the hydrostatic tank, m.
 pub const H: f64 = 0.1;
 pub const G: f64 = 9.81;
+/// Height of the frictional column of the granular collapse (Bui et al. 2008), m.
+pub const H0: f64 = 0.1;
+/// Centre of the experimental run-out band 0.30..0.34 m (VALIDATION.md section 3).
+pub const RUNOUT: f64 = 0.32;
 
 /// Loads `cases/<name>.json`, applies `edit` to the JSON, and validates it.
 pub fn case(name: &str, edit: impl FnOnce(&mut serde_json::Value)) -> Scene {

@@ -299,6 +299,29 @@ mod tests {
         assert_eq!(s[0], s[3]);
     }
 
+    /// Steady simple shear at constant volume ends with sigma_xx = sigma_yy = sigma_zz = -p and
+    /// |tau| = 3 alpha_phi p: the plane-strain Mohr-Coulomb strength sin(phi) ~ 3 alpha_phi
+    /// that the Drucker-Prager fit is built on.
+    #[test]
+    fn simple_shear_reaches_the_plane_strain_strength() {
+        let m = rods(0.0);
+        let mut s = [-661.0, -1000.0, 0.0, -661.0]; // Jaky's K0 state
+        let (rate, dt) = (1.0f32, 1e-5f32);
+        for _ in 0..20000 {
+            s = return_mapping(elastic_trial(s, [0.0, rate, 0.0, 0.0], dt, &m), &m).stress;
+        }
+        let p = -(s[0] + s[1] + s[3]) / 3.0;
+        let ratio = s[2] / p;
+        assert!(
+            (ratio - 3.0 * m.alpha_phi).abs() < 0.01,
+            "tau / p = {ratio}, {s:?}"
+        );
+        assert!(
+            (s[0] - s[1]).abs() < 0.02 * p && (s[3] - s[1]).abs() < 0.02 * p,
+            "{s:?}"
+        );
+    }
+
     #[test]
     fn artificial_stress_acts_only_on_tension() {
         assert_eq!(

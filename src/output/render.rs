@@ -173,6 +173,19 @@ fn material_colour(phase: u32) -> [u8; 3] {
     }
 }
 
+/// Colour range of a scalar field: its 1st to 99th percentile, so that a few extreme particles
+/// (the sheared layer on a floor, a splash) do not wash out the rest; values beyond are drawn
+/// in the end colours. Infinite bounds when no value is finite.
+fn colour_range(mut values: Vec<f32>) -> (f32, f32) {
+    values.retain(|v| v.is_finite());
+    if values.is_empty() {
+        return (f32::INFINITY, f32::NEG_INFINITY);
+    }
+    values.sort_by(f32::total_cmp);
+    let at = |q: f64| values[((values.len() - 1) as f64 * q).round() as usize];
+    (at(0.01), at(0.99))
+}
+
 /// Draws the particles of `scene`'s domain `width` pixels wide; `soil` holds one record per
 /// particle, or none in a scene without soil.
 pub fn render(
@@ -198,17 +211,12 @@ pub fn render(
             .then(|| field.value(p, soil.get(i)))
             .flatten()
     };
-    let (lo, hi) = (0..particles.len())
-        .filter_map(value)
-        .filter(|v| v.is_finite())
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
+    let (lo, hi) = colour_range((0..particles.len()).filter_map(value).collect());
     let span = if hi > lo { hi - lo } else { 1.0 };
     let r = 0.5 * scene.dx * scale;
     for (i, p) in particles.iter().enumerate() {
         let c = match value(i) {
-            Some(v) => ramp((v - lo) / span),
+            Some(v) => ramp(((v - lo) / span).clamp(0.0, 1.0)),
             None => material_colour(p.phase),
         };
         let x = (p.pos[0] as f64 - d.min[0]) * scale;
@@ -255,6 +263,15 @@ pub fn write_png(path: &Path, img: &Image) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn colour_range_skips_the_extreme_percent() {
+        let mut v: Vec<f32> = (0..=100).map(|k| k as f32).collect();
+        v.push(1e6);
+        v.push(f32::NAN);
+        assert_eq!(colour_range(v), (1.0, 100.0));
+        assert_eq!(colour_range(vec![f32::NAN]).0, f32::INFINITY);
+    }
 
     #[test]
     fn ramp_runs_from_dark_blue_to_yellow() {
