@@ -78,8 +78,8 @@ struct Params {
     kernel: u32,
     materials: array<MaterialParams, 3>,
     domain_max: vec2<f32>,
-    _pad0: u32,
-    _pad1: u32,
+    opaque_zero: u32,
+    _pad: u32,
 }
 
 struct Health {

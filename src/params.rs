@@ -68,6 +68,7 @@ pub fn params_for(scene: &Scene) -> Params {
         kernel: scene.kernel.id(),
         materials,
         domain_max: [scene.domain.max[0] as f32, scene.domain.max[1] as f32],
-        _pad: [0; 2],
+        opaque_zero: 0,
+        _pad: 0,
     }
 }

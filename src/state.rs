@@ -136,7 +136,10 @@ pub struct Params {
     pub materials: [MaterialParams; MATERIAL_SLOTS],
     /// Upper corner of the domain (its lower corner is `grid_origin`).
     pub domain_max: [f32; 2],
-    pub _pad: [u32; 2],
+    /// Always 0. XORed into the bits of a drifted position so that no shader compiler may
+    /// fold the compensation d - ((x + d) - x) to zero (lavapipe does, without it).
+    pub opaque_zero: u32,
+    pub _pad: u32,
 }
 
 /// Time control, written by the GPU's time-step reduction and read by every pass. 16 bytes.

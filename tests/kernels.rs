@@ -348,9 +348,22 @@ fn time_step_lands_on_the_chunk_target() {
 #[test]
 fn kick_and_drift_match() {
     for pass in [Pass::Kick, Pass::Drift] {
-        let Some((cpu, gpu)) = both(pass, |_| {}) else {
+        let Some((cpu, gpu)) = both(pass, |c| {
+            // A carried remainder from earlier steps, as a run leaves it.
+            let mut rng = common::Lcg(3);
+            for carry in c.pos_carry.iter_mut() {
+                *carry = [1e-9 * rng.next(), 1e-9 * rng.next()];
+            }
+        }) else {
             return;
         };
+        let g = gpu.read::<[f32; 2]>("pos_carry").unwrap();
+        let (g, c): (Vec<f32>, Vec<f32>) = (g.concat(), cpu.pos_carry.concat());
+        // Rounding residues, compared loosely; a compiler that folded the compensation
+        // d - ((x + d) - x) to zero would leave none on the GPU (lavapipe did, before
+        // `Params::opaque_zero`).
+        assert_close(&format!("{} pos_carry", pass.name()), &g, &c, 1e-3);
+        assert!(g.iter().filter(|v| **v != 0.0).count() > g.len() / 2);
         let g = gpu.read::<Particle>("particles").unwrap();
         assert_close(
             pass.name(),

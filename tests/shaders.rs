@@ -126,6 +126,7 @@ fn shared_structs_match_rust_layout() {
                 ("kernel", offset_of!(Params, kernel)),
                 ("materials", offset_of!(Params, materials)),
                 ("domain_max", offset_of!(Params, domain_max)),
+                ("opaque_zero", offset_of!(Params, opaque_zero)),
             ],
         ),
         (

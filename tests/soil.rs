@@ -241,8 +241,8 @@ fn soil_layer_stays_at_rest_under_its_own_weight() {
 // ------------------------------------------------------------------ elastic column
 
 /// A stress-free elastic column (no strength limit) loaded by gravity between free-slip walls
-/// settles by rho g H^2 / (2 M), M = K + 4G/3 its constrained modulus, within 2 %. (Soft, so
-/// that each step's displacement stays above the f32 resolution of the positions.)
+/// settles by rho g H^2 / (2 M), M = K + 4G/3 its constrained modulus, within 2 %. (Soft, for
+/// longer steps; the compensated drift keeps even a stiff column's sub-ULP steps.)
 #[test]
 fn elastic_column_settles_by_rho_g_h2_over_2m() {
     let scene = common::case_with("soil_at_rest", |v| {

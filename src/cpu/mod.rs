@@ -38,6 +38,8 @@ pub struct CpuBackend {
     pub rates: Vec<Rate>,
     /// Soil records (one per particle with soil in the scene, else one unused record).
     pub soil: Vec<Soil>,
+    /// The part of each step's displacement the f32 positions could not take (`drift`).
+    pub pos_carry: Vec<[f32; 2]>,
     pub particle_cell: Vec<u32>,
     pub cell_count: Vec<u32>,
     pub cell_start: Vec<u32>,
@@ -68,6 +70,7 @@ impl CpuBackend {
             particles: scene.particles.clone(),
             rates: vec![Rate::default(); n],
             soil: soil_records(scene),
+            pos_carry: vec![[0.0; 2]; n],
             particle_cell: vec![0; n],
             cell_count: vec![0; cells],
             cell_start: vec![0; cells],
@@ -176,7 +179,14 @@ impl CpuBackend {
                 &self.sorted,
                 &mut self.soil,
             ),
-            Pass::Drift => integrate::drift(p, c, &mut self.particles, &self.rates, &self.soil),
+            Pass::Drift => integrate::drift(
+                p,
+                c,
+                &mut self.particles,
+                &self.rates,
+                &self.soil,
+                &mut self.pos_carry,
+            ),
             Pass::HealthPartial => {
                 health::health_partial(p, &self.particles, &self.soil, &mut self.health_partials)
             }

@@ -70,6 +70,7 @@ fn buffer_plan(p: &Params, soil: u64) -> Vec<(&'static str, u64, u64)> {
         ("health", 16, 1),
         // The last state that passed a health check (copied on the device, bound to no kernel).
         ("particles_good", std::mem::size_of::<Particle>() as u64, n),
+        ("pos_carry", 8, n),
         ("soil", soil_bytes, soil),
         ("soil_good", soil_bytes, soil),
     ]
@@ -351,6 +352,7 @@ impl GpuBackend {
         self.write("particles", bytemuck::cast_slice(&cpu.particles));
         self.write("rates", bytemuck::cast_slice(&cpu.rates));
         self.write("soil", bytemuck::cast_slice(&cpu.soil));
+        self.write("pos_carry", bytemuck::cast_slice(&cpu.pos_carry));
         self.write("particle_cell", bytemuck::cast_slice(&cpu.particle_cell));
         self.write("sorted", bytemuck::cast_slice(&cpu.sorted));
         self.write("rho_scratch", bytemuck::cast_slice(&cpu.rho_scratch));
