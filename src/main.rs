@@ -119,6 +119,29 @@ fn main() -> ExitCode {
                 s.dx,
                 s.h
             );
+            for m in s.materials.iter().flatten() {
+                print!(
+                    "  {}: {:?}, rho0 {} kg/m^3, sound speed {:.3} m/s, viscosity alpha {}",
+                    m.name, m.kind, m.rho0, m.c0, m.alpha
+                );
+                match &m.soil {
+                    Some(soil) => println!(
+                        ", K {:.4e} Pa, G {:.4e} Pa (nu {:.3}), phi {} deg (alpha_phi {:.4}), \
+                         cohesion {} Pa (k_c {:.4e}), psi {} deg, {:?} initial stress, K0 {:.3}",
+                        soil.bulk,
+                        soil.shear,
+                        soil.poisson(),
+                        soil.friction_deg,
+                        soil.alpha_phi(),
+                        soil.cohesion,
+                        soil.k_c(),
+                        soil.dilatancy_deg,
+                        soil.initial_stress,
+                        soil.k0
+                    ),
+                    None => println!(", delta {}", m.delta),
+                }
+            }
         }),
     };
     match result {
