@@ -3,9 +3,11 @@
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
 
+use crate::cpu::health::soil_energy;
 use crate::kernel::{kernel_norm, kernel_w};
+use crate::params::params_for;
 use crate::scene::{Observer, Quantity, Scene};
-use crate::state::{Particle, is_wall};
+use crate::state::{Particle, SOIL, Soil, is_wall};
 
 /// Value of one observer on a snapshot of all particles (walls included).
 pub fn evaluate(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
@@ -118,26 +120,31 @@ pub fn probe(scene: &Scene, particles: &[Particle], q: Quantity, point: [f64; 2]
     if weight > 0.0 { sum / weight } else { f64::NAN }
 }
 
-/// Total energy of the moving particles: kinetic, gravitational, and the elastic energy the
-/// Tait equation stores, e(rho) = integral of p / rho^2 from rho0 (the quantity WCSPH
-/// conserves without dissipation).
-pub fn total_energy(scene: &Scene, particles: &[Particle]) -> f64 {
+/// Total energy of the moving particles: kinetic, gravitational, and the elastic energy, for
+/// fluids the Tait equation's e(rho) = integral of p / rho^2 from rho0 (the quantity WCSPH
+/// conserves without dissipation), for soil the strain energy of its stress (`soil`: one
+/// record per particle, or none in a scene without soil).
+pub fn total_energy(scene: &Scene, particles: &[Particle], soil: &[Soil]) -> f64 {
+    let params = params_for(scene);
     particles
         .iter()
-        .filter(|p| !is_wall(p.phase))
-        .map(|p| {
+        .enumerate()
+        .filter(|(_, p)| !is_wall(p.phase))
+        .map(|(i, p)| {
             let m = p.mass as f64;
             let kinetic = 0.5 * m * speed2(p);
             let potential =
                 -m * (scene.gravity[0] * p.pos[0] as f64 + scene.gravity[1] * p.pos[1] as f64);
-            let elastic = scene
-                .material(p.phase)
-                .map(|mat| {
+            let elastic = if p.phase == SOIL {
+                let mat = &params.materials[SOIL as usize];
+                m * soil_energy(soil[i].stress, p.rho, mat) as f64
+            } else {
+                scene.material(p.phase).map_or(0.0, |mat| {
                     let b = mat.rho0 * mat.c0 * mat.c0 / 7.0;
                     let e = |rho: f64| b * (rho.powi(6) / (6.0 * mat.rho0.powi(7)) + 1.0 / rho);
                     m * (e(p.rho as f64) - e(mat.rho0))
                 })
-                .unwrap_or(0.0);
+            };
             kinetic + potential + elastic
         })
         .sum()

@@ -16,20 +16,19 @@ pub fn params_for(scene: &Scene) -> Params {
     let h = scene.h as f32;
     let norm = kernel_norm(h, scene.kernel.id());
     let w_dx = kernel_w(scene.dx as f32, h, norm, scene.kernel.id());
-    let mut materials = [MaterialParams::default(); crate::state::MATERIAL_SLOTS];
+    // Empty slots, and the soil fields of fluids, get harmless values so no kernel divides by
+    // zero.
+    let placeholder = MaterialParams {
+        rho0: 1000.0,
+        c0: 10.0,
+        stiffness: 1000.0 * 10.0 * 10.0 / 7.0,
+        bulk: 1.0,
+        shear: 1.0,
+        ..Default::default()
+    };
+    let mut materials = [placeholder; crate::state::MATERIAL_SLOTS];
     for (slot, m) in scene.materials.iter().enumerate() {
-        // Empty slots get harmless values so no kernel divides by zero.
-        let Some(m) = m else {
-            materials[slot] = MaterialParams {
-                rho0: 1000.0,
-                c0: 10.0,
-                stiffness: 1000.0 * 10.0 * 10.0 / 7.0,
-                bulk: 1.0,
-                shear: 1.0,
-                ..Default::default()
-            };
-            continue;
-        };
+        let Some(m) = m else { continue };
         let mut mp = MaterialParams {
             rho0: m.rho0 as f32,
             c0: m.c0 as f32,
@@ -37,9 +36,7 @@ pub fn params_for(scene: &Scene) -> Params {
             alpha: m.alpha as f32,
             delta: m.delta as f32,
             damping: m.damping as f32,
-            bulk: 1.0,
-            shear: 1.0,
-            ..Default::default()
+            ..placeholder
         };
         if let Some(s) = &m.soil {
             mp.bulk = s.bulk as f32;

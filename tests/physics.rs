@@ -36,7 +36,7 @@ fn assert_energy_never_grows(scene: &Scene, samples: &[(f64, Vec<Particle>)], le
     let tol = 1e-3 * mass * 9.81 * length;
     let energies: Vec<f64> = samples
         .iter()
-        .map(|(_, p)| total_energy(scene, p))
+        .map(|(_, p)| total_energy(scene, p, &[]))
         .collect();
     for k in 1..energies.len() {
         assert!(

@@ -160,6 +160,18 @@ fn granular_collapse_fails_at_the_rankine_angle_and_comes_to_rest() {
     }
 }
 
+/// VALIDATION.md section 3 as written: final run-out 0.30..0.34 m from the back wall. Fails:
+/// the run-out here is 0.44..0.53 m (see the README, "Soil"), so it stays ignored rather than
+/// loosened. `cargo test --release --test soil -- --ignored`.
+#[test]
+#[ignore = "run-out 0.44..0.53 m against 0.30..0.34 m (open in issue 3)"]
+fn granular_collapse_runout_within_the_experimental_band() {
+    let scene = common::case_with("granular_collapse", |_| {});
+    let states = run(&scene, BackendChoice::Cpu, &[1.0]);
+    let runout = front(&scene, &states[1].0, SOIL);
+    assert!((0.30..=0.34).contains(&runout), "run-out {runout:.3} m");
+}
+
 // ------------------------------------------------------------------ soil at rest
 
 /// The geostatic layer keeps sigma_yy = -rho g depth within 2 % of rho g H away from the walls

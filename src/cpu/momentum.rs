@@ -15,7 +15,9 @@ fn soil_acceleration(
     i: usize,
     particles: &[Particle],
     soil: &[Soil],
-    neighbours: impl FnOnce(&mut dyn FnMut(usize)),
+    cell_count: &[u32],
+    cell_start: &[u32],
+    sorted: &[u32],
 ) -> [f32; 2] {
     let pi = particles[i];
     let mat = params.materials[SOIL as usize];
@@ -34,7 +36,7 @@ fn soil_acceleration(
     ];
     let has_art_i = si.art != [0.0; 3];
     let mut acc = [0.0f32; 2];
-    neighbours(&mut |j| {
+    for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
         if j == i {
             return;
         }
@@ -112,9 +114,7 @@ pub fn momentum(
             params.gravity[1] - mat.damping * pi.vel[1],
         ];
         if pi.phase == SOIL {
-            let acc = soil_acceleration(params, i, particles, soil, |f| {
-                for_neighbours(pi.pos, params, cell_start, cell_count, sorted, f)
-            });
+            let acc = soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted);
             out.acc = [acc[0] + g[0], acc[1] + g[1]];
             return;
         }
