@@ -32,8 +32,19 @@ pub fn kernel_w(r: f32, h: f32, norm: f32, kind: u32) -> f32 {
 /// clamped outer piece is zero past the support, so neighbour loops do not mispredict on it.
 #[inline]
 pub fn kernel_grad(r: f32, inv_r: f32, inv_h: f32, norm_h: f32, kind: u32) -> f32 {
+    if kind == KERNEL_WENDLAND_C2 {
+        kernel_grad_of::<true>(r, inv_r, inv_h, norm_h)
+    } else {
+        kernel_grad_of::<false>(r, inv_r, inv_h, norm_h)
+    }
+}
+
+/// [`kernel_grad`] with the kernel kind fixed at compile time (Wendland C2 or the cubic
+/// B-spline), for lane loops that must not branch on it.
+#[inline(always)]
+pub fn kernel_grad_of<const WENDLAND: bool>(r: f32, inv_r: f32, inv_h: f32, norm_h: f32) -> f32 {
     let s = r * inv_h;
-    let dw = if kind == KERNEL_WENDLAND_C2 {
+    let dw = if WENDLAND {
         let t = (1.0 - 0.5 * s).max(0.0);
         norm_h * (-5.0 * s) * t * t * t
     } else {

@@ -524,3 +524,26 @@ fn soil_passes_match() {
         }
     }
 }
+
+/// The lane loops of the CPU fluid twins visit exactly the candidates of the WGSL loop order
+/// (`for_neighbours`), slot by slot, so only the summation order differs.
+#[test]
+fn lane_chunks_cover_the_neighbour_loop() {
+    use sph3::cpu::lanes::{LANES, for_neighbour_chunks};
+    use sph3::kernel::for_neighbours;
+    let (_, cpu) = random_state(None, "cubic_spline");
+    let (p, cs, cc, sorted) = (&cpu.params, &cpu.cell_start, &cpu.cell_count, &cpu.sorted);
+    let mut visited = 0usize;
+    for pi in &cpu.particles {
+        let mut scalar = Vec::new();
+        for_neighbours(pi.pos, p, cs, cc, sorted, |j| scalar.push(j as u32));
+        let mut lanes = Vec::new();
+        for_neighbour_chunks(pi.pos, p, cs, cc, |k0, end| {
+            assert!(k0 < end);
+            lanes.extend((k0..(k0 + LANES).min(end)).map(|k| sorted[k]));
+        });
+        assert_eq!(lanes, scalar, "particle at {:?}", pi.pos);
+        visited += lanes.len();
+    }
+    assert!(visited > 20 * cpu.particles.len(), "{visited} candidates");
+}

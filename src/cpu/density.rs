@@ -3,14 +3,20 @@
 
 use rayon::prelude::*;
 
-use crate::kernel::{dot, eos_pressure, for_neighbours, hydrostatic_slope, kernel_grad, kernel_w};
-use crate::state::{Control, Params, Particle, Rate, SOIL, is_wall};
+use super::lanes::{CellView, Fields, LANES, Lanes, for_neighbour_chunks, lane_sum, lanes};
+use crate::kernel::{
+    dot, eos_pressure, for_neighbours, hydrostatic_slope, kernel_grad_of, kernel_w,
+};
+use crate::state::{Control, KERNEL_WENDLAND_C2, Params, Particle, Rate, SOIL, is_wall};
 
 /// Density rate from the kicked velocities, with hydrostatically corrected delta-SPH diffusion.
+/// Gathers `view` from the particles first, then runs the lane loop of [`continuity_at`].
+#[allow(clippy::too_many_arguments)] // one argument per binding of the shader it twins
 pub fn continuity(
     params: &Params,
     control: &Control,
     particles: &[Particle],
+    view: &mut CellView,
     cell_count: &[u32],
     cell_start: &[u32],
     sorted: &[u32],
@@ -19,47 +25,72 @@ pub fn continuity(
     if control.dt == 0.0 {
         return;
     }
-    let h = params.h;
-    let support2 = 4.0 * h * h;
-    let eps = 0.01 * h * h;
-    let inv_h = 1.0 / h;
-    let norm_h = params.kernel_norm * inv_h;
+    view.gather(particles, sorted, Fields::Continuity);
+    let view: &CellView = view;
     rates.par_iter_mut().enumerate().for_each(|(i, out)| {
         let pi = particles[i];
         if is_wall(pi.phase) {
             return;
         }
-        let mat = params.materials[pi.phase as usize];
-        let delta_coef = 2.0 * mat.delta * h * mat.c0;
-        let mut drho = 0.0f32;
-        for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-            if j == i {
-                return;
-            }
-            let pj = particles[j];
-            let wall_j = is_wall(pj.phase);
-            if !wall_j && pj.phase != pi.phase {
-                return;
-            }
-            let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-            let r2 = dot(r, r);
-            if r2 >= support2 || r2 == 0.0 {
-                return;
-            }
-            let rr = r2.sqrt();
-            let s = kernel_grad(rr, 1.0 / rr, inv_h, norm_h, params.kernel);
-            let grad = [r[0] * s, r[1] * s];
-            let vol_j = pj.mass / pj.rho;
-            let vj = if wall_j { [0.0, 0.0] } else { pj.vel };
-            drho += pi.rho * vol_j * dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], grad);
-            if !wall_j && mat.delta > 0.0 {
-                let slope = hydrostatic_slope(pi.rho, pj.rho, &mat);
-                let psi = (pj.rho - pi.rho) + slope * dot(params.gravity, r);
-                drho += delta_coef * psi * (-dot(r, grad)) / (r2 + eps) * vol_j;
-            }
-        });
-        out.drho = drho;
+        out.drho = match params.kernel == KERNEL_WENDLAND_C2 {
+            true => continuity_at::<true>(params, pi, view, cell_count, cell_start),
+            false => continuity_at::<false>(params, pi, view, cell_count, cell_start),
+        };
     });
+}
+
+/// d rho / dt of fluid particle `pi`: the WGSL loop's pair terms, summed in lanes.
+#[inline(always)]
+fn continuity_at<const WENDLAND: bool>(
+    params: &Params,
+    pi: Particle,
+    view: &CellView,
+    cell_count: &[u32],
+    cell_start: &[u32],
+) -> f32 {
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    let eps = 0.01 * h * h;
+    let inv_h = 1.0 / h;
+    let norm_h = params.kernel_norm * inv_h;
+    let g = params.gravity;
+    let mat = params.materials[pi.phase as usize];
+    let delta_coef = 2.0 * mat.delta * h * mat.c0;
+    let delta_on = mat.delta > 0.0;
+    let mut drho: Lanes = [0.0; LANES];
+    for_neighbour_chunks(pi.pos, params, cell_start, cell_count, |k0, end| {
+        let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
+        let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
+        let (rho, vol, phase) = (
+            lanes(&view.rho, k0),
+            lanes(&view.vol, k0),
+            lanes(&view.phase, k0),
+        );
+        for l in 0..LANES {
+            let wall_j = is_wall(phase[l]);
+            let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
+            let r2 = dot(r, r);
+            let pair =
+                (k0 + l < end) & (r2 < support2) & (r2 != 0.0) & (wall_j | (phase[l] == pi.phase));
+            // Masked lanes take r = 2h so nothing below divides by zero.
+            let r2 = if pair { r2 } else { support2 };
+            let rr = r2.sqrt();
+            let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
+            let grad = [r[0] * s, r[1] * s];
+            let vj = if wall_j { [0.0, 0.0] } else { [vx[l], vy[l]] };
+            let flux = pi.rho * vol[l] * dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], grad);
+            let slope = hydrostatic_slope(pi.rho, rho[l], &mat);
+            let psi = (rho[l] - pi.rho) + slope * dot(g, r);
+            let diffusion = delta_coef * psi * (-dot(r, grad)) / (r2 + eps) * vol[l];
+            drho[l] += if pair { flux } else { 0.0 };
+            drho[l] += if pair & !wall_j & delta_on {
+                diffusion
+            } else {
+                0.0
+            };
+        }
+    });
+    lane_sum(drho)
 }
 
 fn filter_due(params: &Params, control: &Control) -> bool {

@@ -1,10 +1,12 @@
 //! CPU reference backend: runs the step's passes with the Rust twins of the WGSL kernels, in
-//! the same order and with the same f32 arithmetic (parallel over particles with rayon).
+//! the same order and with the same f32 arithmetic per pair (parallel over particles with
+//! rayon; the fluid neighbour sums in SIMD lanes, `lanes.rs`, so they differ by rounding).
 
 pub mod density;
 pub mod hash;
 pub mod health;
 pub mod integrate;
+pub mod lanes;
 pub mod momentum;
 pub mod scan;
 pub mod soil;
@@ -18,6 +20,7 @@ use crate::profile::{PassTiming, Profile};
 use crate::scene::Scene;
 use crate::schedule::{HEALTH_PASSES, Pass, step_passes};
 use crate::state::{Control, Health, Params, Particle, Rate, Soil};
+use lanes::CellView;
 
 /// The scene's soil records, or one unused record for a scene without soil (the GPU binds a
 /// buffer of the same length).
@@ -45,6 +48,8 @@ pub struct CpuBackend {
     pub cell_start: Vec<u32>,
     pub cell_cursor: Vec<u32>,
     pub sorted: Vec<u32>,
+    /// Cell-ordered copy of the particles for the lane loops, rebuilt by each pass that reads it.
+    pub view: CellView,
     pub rho_scratch: Vec<f32>,
     pub dt_partials: Vec<f32>,
     pub health_partials: Vec<Health>,
@@ -76,6 +81,7 @@ impl CpuBackend {
             cell_start: vec![0; cells],
             cell_cursor: vec![0; cells],
             sorted: vec![0; n],
+            view: CellView::default(),
             rho_scratch: vec![0.0; n],
             dt_partials: vec![0.0; n.div_ceil(WORKGROUP as usize).max(1)],
             health_partials: vec![Health::default(); n.div_ceil(WORKGROUP as usize).max(1)],
@@ -141,6 +147,7 @@ impl CpuBackend {
                 p,
                 c,
                 &self.particles,
+                &mut self.view,
                 &self.cell_count,
                 &self.cell_start,
                 &self.sorted,
@@ -156,6 +163,7 @@ impl CpuBackend {
                 p,
                 c,
                 &self.particles,
+                &mut self.view,
                 &self.cell_count,
                 &self.cell_start,
                 &self.sorted,

@@ -1,10 +1,14 @@
 //! CPU twin of `shaders/momentum.wgsl`: Eq. (6) with artificial viscosity; the scalar pressure
-//! sum for water and air, the stress-tensor sum with artificial stress for soil.
+//! sum for water and air (in lanes, `lanes.rs`), the stress-tensor sum with artificial stress
+//! for soil.
 
 use rayon::prelude::*;
 
-use crate::kernel::{dot, for_neighbours, kernel_grad, kernel_w};
-use crate::state::{Control, Params, Particle, Rate, SOIL, Soil, WALL_FREE_SLIP, is_wall};
+use super::lanes::{CellView, Fields, LANES, Lanes, for_neighbour_chunks, lane_sum, lanes};
+use crate::kernel::{dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w};
+use crate::state::{
+    Control, KERNEL_WENDLAND_C2, Params, Particle, Rate, SOIL, Soil, WALL_FREE_SLIP, is_wall,
+};
 
 /// Exponent n of the artificial stress's f^n, f = W(r) / W(dx) (Bui et al. 2008).
 pub const ART_EXPONENT: f32 = 2.55;
@@ -83,12 +87,14 @@ fn soil_acceleration(
     acc
 }
 
-/// Acceleration of every moving particle.
+/// Acceleration of every moving particle. Gathers `view` from the particles first; fluids run
+/// the lane loop of [`fluid_acceleration`], soil the tensor sum of [`soil_acceleration`].
 #[allow(clippy::too_many_arguments)] // one argument per binding of the shader it twins
 pub fn momentum(
     params: &Params,
     control: &Control,
     particles: &[Particle],
+    view: &mut CellView,
     cell_count: &[u32],
     cell_start: &[u32],
     sorted: &[u32],
@@ -98,11 +104,8 @@ pub fn momentum(
     if control.done() {
         return;
     }
-    let h = params.h;
-    let support2 = 4.0 * h * h;
-    let eps = 0.01 * h * h;
-    let inv_h = 1.0 / h;
-    let norm_h = params.kernel_norm * inv_h;
+    view.gather(particles, sorted, Fields::Momentum);
+    let view: &CellView = view;
     rates.par_iter_mut().enumerate().for_each(|(i, out)| {
         let pi = particles[i];
         if is_wall(pi.phase) {
@@ -113,42 +116,67 @@ pub fn momentum(
             params.gravity[0] - mat.damping * pi.vel[0],
             params.gravity[1] - mat.damping * pi.vel[1],
         ];
-        if pi.phase == SOIL {
-            let acc = soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted);
-            out.acc = [acc[0] + g[0], acc[1] + g[1]];
-            return;
-        }
-        let visc_coef = -mat.alpha * mat.c0 * h;
-        let p_over_rho2_i = pi.p / (pi.rho * pi.rho);
-        let mut acc = [0.0f32; 2];
-        for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-            if j == i {
-                return;
-            }
-            let pj = particles[j];
-            if !is_wall(pj.phase) && pj.phase != pi.phase {
-                return;
-            }
-            let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-            let r2 = dot(r, r);
-            if r2 >= support2 || r2 == 0.0 {
-                return;
-            }
-            let rr = r2.sqrt();
-            let s = kernel_grad(rr, 1.0 / rr, inv_h, norm_h, params.kernel);
-            let grad = [r[0] * s, r[1] * s];
-            // -alpha c0 mu / rho_mean, mu = h min(vr, 0) / (r^2 + eps): approaching pairs only,
-            // without a branch.
-            let vr = dot([pi.vel[0] - pj.vel[0], pi.vel[1] - pj.vel[1]], r).min(0.0);
-            let mut visc = visc_coef * vr / ((r2 + eps) * (0.5 * (pi.rho + pj.rho)));
-            if pj.phase == WALL_FREE_SLIP {
-                visc = 0.0;
-            }
-            let p_over_rho2_j = pj.p / (pj.rho * pj.rho);
-            let f = pj.mass * (p_over_rho2_i + p_over_rho2_j + visc);
-            acc[0] -= f * grad[0];
-            acc[1] -= f * grad[1];
-        });
+        let acc = if pi.phase == SOIL {
+            soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted)
+        } else if params.kernel == KERNEL_WENDLAND_C2 {
+            fluid_acceleration::<true>(params, pi, view, cell_count, cell_start)
+        } else {
+            fluid_acceleration::<false>(params, pi, view, cell_count, cell_start)
+        };
         out.acc = [acc[0] + g[0], acc[1] + g[1]];
     });
+}
+
+/// Pressure and viscous acceleration of water or air particle `pi` from its own material and
+/// the walls: the WGSL loop's pair terms, summed in lanes.
+#[inline(always)]
+fn fluid_acceleration<const WENDLAND: bool>(
+    params: &Params,
+    pi: Particle,
+    view: &CellView,
+    cell_count: &[u32],
+    cell_start: &[u32],
+) -> [f32; 2] {
+    let h = params.h;
+    let support2 = 4.0 * h * h;
+    let eps = 0.01 * h * h;
+    let inv_h = 1.0 / h;
+    let norm_h = params.kernel_norm * inv_h;
+    let mat = params.materials[pi.phase as usize];
+    let visc_coef = -mat.alpha * mat.c0 * h;
+    let p_over_rho2_i = pi.p / (pi.rho * pi.rho);
+    let mut acc_x: Lanes = [0.0; LANES];
+    let mut acc_y: Lanes = [0.0; LANES];
+    for_neighbour_chunks(pi.pos, params, cell_start, cell_count, |k0, end| {
+        let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
+        let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
+        let (rho, p_over_rho2) = (lanes(&view.rho, k0), lanes(&view.p_over_rho2, k0));
+        let (mass, phase) = (lanes(&view.mass, k0), lanes(&view.phase, k0));
+        for l in 0..LANES {
+            let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
+            let r2 = dot(r, r);
+            let pair = (k0 + l < end)
+                & (r2 < support2)
+                & (r2 != 0.0)
+                & (is_wall(phase[l]) | (phase[l] == pi.phase));
+            // Masked lanes take r = 2h so nothing below divides by zero.
+            let r2 = if pair { r2 } else { support2 };
+            let rr = r2.sqrt();
+            let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
+            let grad = [r[0] * s, r[1] * s];
+            // -alpha c0 mu / rho_mean, mu = h min(vr, 0) / (r^2 + eps): approaching pairs only.
+            let vr = dot([pi.vel[0] - vx[l], pi.vel[1] - vy[l]], r).min(0.0);
+            let visc = visc_coef * vr / ((r2 + eps) * (0.5 * (pi.rho + rho[l])));
+            let visc = if phase[l] == WALL_FREE_SLIP {
+                0.0
+            } else {
+                visc
+            };
+            let f = mass[l] * (p_over_rho2_i + p_over_rho2[l] + visc);
+            let f = if pair { f } else { 0.0 };
+            acc_x[l] -= f * grad[0];
+            acc_y[l] -= f * grad[1];
+        }
+    });
+    [lane_sum(acc_x), lane_sum(acc_y)]
 }

@@ -1,5 +1,7 @@
 //! CPU twin of `shaders/timestep.wgsl`: CFL and force limits reduced to one step size.
 
+use rayon::prelude::*;
+
 use crate::state::{Control, Params, Particle, Rate, is_wall};
 
 /// Workgroup size of the partial reduction.
@@ -28,13 +30,13 @@ pub fn dt_partial(
     rates: &[Rate],
     dt_partials: &mut [f32],
 ) {
-    for (g, out) in dt_partials.iter_mut().enumerate() {
+    dt_partials.par_iter_mut().enumerate().for_each(|(g, out)| {
         let lo = (g * DT_GROUP).min(particles.len());
         let hi = ((g + 1) * DT_GROUP).min(particles.len());
         *out = (lo..hi)
             .map(|i| particle_dt(params, &particles[i], &rates[i]))
             .fold(BIG, f32::min);
-    }
+    });
 }
 
 /// Reduces the partials, clamps the step to the chunk's target time and advances the clock.

@@ -1,0 +1,187 @@
+//! Cell-ordered structure-of-arrays view of the particles, and the lane-wise neighbour loop the
+//! CPU twins of the fluid passes (`momentum`, `continuity`) use.
+//!
+//! The WGSL loops read each candidate as `particles[sorted[k]]`, one at a time. The twins visit
+//! the same candidates (the same rows, cells and order) but read them from cell-ordered arrays,
+//! one per field, in chunks of [`LANES`] consecutive slots: every lane is computed branch-free
+//! and those outside the row, the support or the material are masked to zero. Lane `l` sums the
+//! candidates `k0 + l` of every chunk and the lanes are added at the end, so a sum differs from
+//! the GPU's sequential one by rounding only; each pair's terms are bit-identical. LLVM turns
+//! the lane loops into SIMD where the target has 256-bit vectors (`.cargo/config.toml` builds
+//! for the host CPU).
+
+use crate::kernel::{CELL_REACH, cell_coords, cell_id};
+use crate::state::{Params, Particle};
+
+/// Width of a lane chunk.
+pub const LANES: usize = 8;
+
+/// One value per lane.
+pub type Lanes = [f32; LANES];
+
+/// Particle fields in cell order (slot k holds particle `sorted[k]`), padded by [`LANES`]
+/// slots so a chunk starting at any slot is in bounds. Each pass that reads it first gathers the
+/// fields it needs from the particles as they are then.
+#[derive(Clone, Default)]
+pub struct CellView {
+    pub x: Vec<f32>,
+    pub y: Vec<f32>,
+    pub vx: Vec<f32>,
+    pub vy: Vec<f32>,
+    pub rho: Vec<f32>,
+    /// p / rho^2, bit-identical to the per-pair quotient of the WGSL loop.
+    pub p_over_rho2: Vec<f32>,
+    /// m / rho, likewise.
+    pub vol: Vec<f32>,
+    pub mass: Vec<f32>,
+    pub phase: Vec<u32>,
+}
+
+/// The fields of a [`CellView`] a pass reads: each pass gathers only what it needs.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Fields {
+    /// Momentum: positions, velocities, density, p / rho^2, mass and phase.
+    Momentum,
+    /// Continuity: positions, velocities, density, volume and phase.
+    Continuity,
+}
+
+/// The view's fields over one range of slots.
+struct FieldsMut<'a> {
+    f32s: [&'a mut [f32]; 8],
+    phase: &'a mut [u32],
+}
+
+impl<'a> FieldsMut<'a> {
+    fn split_at(self, mid: usize) -> (FieldsMut<'a>, FieldsMut<'a>) {
+        let mut lo: [&'a mut [f32]; 8] = Default::default();
+        let mut hi: [&'a mut [f32]; 8] = Default::default();
+        for (k, v) in self.f32s.into_iter().enumerate() {
+            (lo[k], hi[k]) = v.split_at_mut(mid);
+        }
+        let (plo, phi) = self.phase.split_at_mut(mid);
+        let lo = FieldsMut {
+            f32s: lo,
+            phase: plo,
+        };
+        (
+            lo,
+            FieldsMut {
+                f32s: hi,
+                phase: phi,
+            },
+        )
+    }
+}
+
+/// Slots per task of the parallel gather.
+const GATHER_GRAIN: usize = 4096;
+
+/// Writes `particles[sorted[k]]` into slot k of `out`, the range split across threads.
+fn gather_range(out: FieldsMut, particles: &[Particle], sorted: &[u32], fields: Fields) {
+    if sorted.len() > GATHER_GRAIN {
+        let mid = sorted.len() / 2;
+        let (lo, hi) = out.split_at(mid);
+        rayon::join(
+            || gather_range(lo, particles, &sorted[..mid], fields),
+            || gather_range(hi, particles, &sorted[mid..], fields),
+        );
+        return;
+    }
+    let [x, y, vx, vy, rho, p_over_rho2, vol, mass] = out.f32s;
+    for (k, &j) in sorted.iter().enumerate() {
+        let p = particles[j as usize];
+        (x[k], y[k], vx[k], vy[k], rho[k]) = (p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.rho);
+        out.phase[k] = p.phase;
+        match fields {
+            Fields::Momentum => {
+                p_over_rho2[k] = p.p / (p.rho * p.rho);
+                mass[k] = p.mass;
+            }
+            Fields::Continuity => vol[k] = p.mass / p.rho,
+        }
+    }
+}
+
+impl CellView {
+    /// Fills `fields` from `particles` in the order of `sorted` (the others keep stale values).
+    pub fn gather(&mut self, particles: &[Particle], sorted: &[u32], fields: Fields) {
+        let n = sorted.len();
+        let len = n + LANES;
+        if self.phase.len() != len {
+            // Padding: massless particles of unit density, masked by the row bound anyway.
+            self.phase.resize(len, u32::MAX);
+            for v in [
+                &mut self.x,
+                &mut self.y,
+                &mut self.vx,
+                &mut self.vy,
+                &mut self.rho,
+                &mut self.p_over_rho2,
+                &mut self.vol,
+                &mut self.mass,
+            ] {
+                v.resize(len, 0.0);
+            }
+            self.rho[n..].fill(1.0);
+        }
+        let out = FieldsMut {
+            f32s: [
+                &mut self.x[..n],
+                &mut self.y[..n],
+                &mut self.vx[..n],
+                &mut self.vy[..n],
+                &mut self.rho[..n],
+                &mut self.p_over_rho2[..n],
+                &mut self.vol[..n],
+                &mut self.mass[..n],
+            ],
+            phase: &mut self.phase[..n],
+        };
+        gather_range(out, particles, sorted, fields);
+    }
+}
+
+/// The [`LANES`] values of `v` from slot `k0`.
+#[inline(always)]
+pub fn lanes<T: Copy + Default>(v: &[T], k0: usize) -> [T; LANES] {
+    let mut out = [T::default(); LANES];
+    out.copy_from_slice(&v[k0..k0 + LANES]);
+    out
+}
+
+/// Visits the cell block around `pos` as `kernel::for_neighbours` does, but in chunks:
+/// `f(k0, end)` for each chunk of [`LANES`] slots starting at `k0` in a row whose slots end
+/// at `end` (lanes at `end` and beyond belong to the next row and must be masked).
+#[inline(always)]
+pub fn for_neighbour_chunks(
+    pos: [f32; 2],
+    params: &Params,
+    cell_start: &[u32],
+    cell_count: &[u32],
+    mut f: impl FnMut(usize, usize),
+) {
+    let c = cell_coords(pos, params);
+    let reach = CELL_REACH as i32;
+    let nx = params.grid_dim[0] as i32;
+    let ny = params.grid_dim[1] as i32;
+    for y in c[1] - reach..=c[1] + reach {
+        if y < 0 || y >= ny {
+            continue;
+        }
+        let first = cell_id([(c[0] - reach).max(0), y], params) as usize;
+        let last = cell_id([(c[0] + reach).min(nx - 1), y], params) as usize;
+        let end = (cell_start[last] + cell_count[last]) as usize;
+        let mut k0 = cell_start[first] as usize;
+        while k0 < end {
+            f(k0, end);
+            k0 += LANES;
+        }
+    }
+}
+
+/// Sum of the lanes, in lane order.
+#[inline(always)]
+pub fn lane_sum(v: Lanes) -> f32 {
+    v.iter().fold(0.0, |s, &x| s + x)
+}
