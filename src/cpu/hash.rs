@@ -51,8 +51,10 @@ pub fn sort_cells(control: &Control, cell_start: &[u32], cell_count: &[u32], sor
     if control.done() {
         return;
     }
-    for (c, &start) in cell_start.iter().enumerate() {
-        let start = start as usize;
-        sorted[start..start + cell_count[c] as usize].sort_unstable();
+    for (&start, &count) in cell_start.iter().zip(cell_count) {
+        if count > 1 {
+            let start = start as usize;
+            sorted[start..start + count as usize].sort_unstable();
+        }
     }
 }

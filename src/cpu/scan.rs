@@ -38,22 +38,25 @@ pub fn scan_levels(n: usize) -> Vec<usize> {
     levels
 }
 
-/// Full exclusive scan through the levels, in the order the GPU dispatches it.
+/// Full exclusive scan through the levels, in the order the GPU dispatches it; level 0 is
+/// scanned in place.
 pub fn exclusive_scan(data: &mut [u32]) {
     let sizes = scan_levels(data.len());
-    let mut levels: Vec<Vec<u32>> = vec![data.to_vec()];
-    levels.extend(sizes[1..].iter().map(|&n| vec![0; n]));
-    let top = levels.len() - 1;
-    for l in 0..top {
-        let (lo, hi) = levels.split_at_mut(l + 1);
-        scan_blocks(&mut lo[l], &mut hi[0]);
+    let mut upper: Vec<Vec<u32>> = sizes[1..].iter().map(|&n| vec![0; n]).collect();
+    scan_blocks(data, &mut upper[0]);
+    for l in 1..upper.len() {
+        let (lo, hi) = upper.split_at_mut(l);
+        scan_blocks(&mut lo[l - 1], &mut hi[0]);
     }
-    // Level top-1 fits one block and is complete; add offsets down from there.
-    for l in (0..top.saturating_sub(1)).rev() {
-        let (lo, hi) = levels.split_at_mut(l + 1);
-        scan_add(&mut lo[l], &hi[0]);
+    // The last scanned level fits one block and is complete; add offsets down from there.
+    let top = upper.len();
+    for l in (1..top.saturating_sub(1)).rev() {
+        let (lo, hi) = upper.split_at_mut(l);
+        scan_add(&mut lo[l - 1], &hi[0]);
     }
-    data.copy_from_slice(&levels[0]);
+    if top > 1 {
+        scan_add(data, &upper[0]);
+    }
 }
 
 #[cfg(test)]
