@@ -155,11 +155,20 @@ fn eos_pressure(rho: f32, m: MaterialParams) -> f32 {
 }
 
 // d rho / d(g . r) at rest between densities rho_a and rho_b: rho / c^2 at their mean density,
-// c^2 = c0^2 x^6 (Tait), i.e. (rho0 / c0^2) x^-5.
+// c^2 = c0^2 x^6 (Tait), i.e. (rho0 / c0^2) x^-5, written as hydrostatic_coef / (rho_a + rho_b)^5
+// (one division).
 fn hydrostatic_slope(rho_a: f32, rho_b: f32, m: MaterialParams) -> f32 {
-    let x = 0.5 * (rho_a + rho_b) / m.rho0;
+    return hydrostatic_coef(m) / pow5(rho_a + rho_b);
+}
+
+// The numerator of hydrostatic_slope: (rho0 / c0^2) (2 rho0)^5.
+fn hydrostatic_coef(m: MaterialParams) -> f32 {
+    return m.rho0 / (m.c0 * m.c0) * pow5(2.0 * m.rho0);
+}
+
+fn pow5(x: f32) -> f32 {
     let x2 = x * x;
-    return m.rho0 / (m.c0 * m.c0) / (x2 * x2 * x);
+    return x2 * x2 * x;
 }
 
 // Inverse of the Tait equation: density giving pressure p.

@@ -31,6 +31,7 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     let inv_h = 1.0 / h;
     let norm_h = params.kernel_norm * inv_h;
     let delta_coef = 2.0 * mat.delta * h * mat.c0;
+    let hydro_coef = hydrostatic_coef(mat);
     var drho = 0.0;
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
@@ -60,9 +61,11 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
             }
             drho += pi.rho * vol_j * dot(pi.vel - vj, grad);
             if (!wall_j && mat.delta > 0.0) {
-                let slope = hydrostatic_slope(pi.rho, pj.rho, mat);
-                let psi = (pj.rho - pi.rho) + slope * dot(params.gravity, r);
-                drho += delta_coef * psi * (-dot(r, grad)) / (r2 + eps) * vol_j;
+                // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
+                // rho_j)^5 so that its division joins the one by r^2 + eps.
+                let s5 = pow5(pi.rho + pj.rho);
+                let psi_s5 = (pj.rho - pi.rho) * s5 + hydro_coef * dot(params.gravity, r);
+                drho += delta_coef * psi_s5 * (-dot(r, grad)) / (s5 * (r2 + eps)) * vol_j;
             }
         }
     }

@@ -84,12 +84,24 @@ pub fn eos_pressure(rho: f32, m: &MaterialParams) -> f32 {
 /// d rho / d(g . r) of a fluid at rest between two particles of densities `rho_a` and `rho_b`:
 /// rho / c^2 at their mean density, with c^2 = c0^2 (rho / rho0)^6 the Tait sound speed, i.e.
 /// (rho0 / c0^2) x^-5, x = rho / rho0. The hydrostatic corrections of delta-SPH and of the
-/// Eq. (5) filter use it so that they hold the Tait profile, not its linearisation.
+/// Eq. (5) filter use it so that they hold the Tait profile, not its linearisation. Written as
+/// [`hydrostatic_coef`] / (rho_a + rho_b)^5: one division per pair.
 #[inline]
 pub fn hydrostatic_slope(rho_a: f32, rho_b: f32, m: &MaterialParams) -> f32 {
-    let x = 0.5 * (rho_a + rho_b) / m.rho0;
+    hydrostatic_coef(m) / pow5(rho_a + rho_b)
+}
+
+/// The numerator of [`hydrostatic_slope`]: (rho0 / c0^2) (2 rho0)^5.
+#[inline]
+pub fn hydrostatic_coef(m: &MaterialParams) -> f32 {
+    m.rho0 / (m.c0 * m.c0) * pow5(2.0 * m.rho0)
+}
+
+/// x^5, as WGSL's `pow5` computes it.
+#[inline(always)]
+pub fn pow5(x: f32) -> f32 {
     let x2 = x * x;
-    m.rho0 / (m.c0 * m.c0) / (x2 * x2 * x)
+    x2 * x2 * x
 }
 
 /// Inverse Tait equation: the density at pressure `p`.

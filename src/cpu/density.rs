@@ -5,7 +5,8 @@ use rayon::prelude::*;
 
 use super::lanes::{CellView, Fields, LANES, Lanes, for_neighbour_chunks, lane_sum, lanes};
 use crate::kernel::{
-    dot, eos_pressure, for_neighbours, hydrostatic_slope, kernel_grad_of, kernel_w,
+    dot, eos_pressure, for_neighbours, hydrostatic_coef, hydrostatic_slope, kernel_grad_of,
+    kernel_w, pow5,
 };
 use crate::state::{Control, KERNEL_WENDLAND_C2, Params, Particle, Rate, SOIL, is_wall};
 
@@ -57,7 +58,10 @@ fn continuity_at<const WENDLAND: bool>(
     let mat = params.materials[pi.phase as usize];
     let delta_coef = 2.0 * mat.delta * h * mat.c0;
     let delta_on = mat.delta > 0.0;
-    let mut drho: Lanes = [0.0; LANES];
+    let hydro_coef = hydrostatic_coef(&mat);
+    // Flux and diffusion in separate lanes: two short add chains instead of one long one.
+    let mut flux_sum: Lanes = [0.0; LANES];
+    let mut diffusion_sum: Lanes = [0.0; LANES];
     for_neighbour_chunks(pi.pos, params, cell_start, cell_count, |k0, end| {
         let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
         let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
@@ -79,18 +83,20 @@ fn continuity_at<const WENDLAND: bool>(
             let grad = [r[0] * s, r[1] * s];
             let vj = if wall_j { [0.0, 0.0] } else { [vx[l], vy[l]] };
             let flux = pi.rho * vol[l] * dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], grad);
-            let slope = hydrostatic_slope(pi.rho, rho[l], &mat);
-            let psi = (rho[l] - pi.rho) + slope * dot(g, r);
-            let diffusion = delta_coef * psi * (-dot(r, grad)) / (r2 + eps) * vol[l];
-            drho[l] += if pair { flux } else { 0.0 };
-            drho[l] += if pair & !wall_j & delta_on {
+            // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
+            // rho_j)^5 so that its division joins the one by r^2 + eps.
+            let s5 = pow5(pi.rho + rho[l]);
+            let psi_s5 = (rho[l] - pi.rho) * s5 + hydro_coef * dot(g, r);
+            let diffusion = delta_coef * psi_s5 * (-dot(r, grad)) / (s5 * (r2 + eps)) * vol[l];
+            flux_sum[l] += if pair { flux } else { 0.0 };
+            diffusion_sum[l] += if pair & !wall_j & delta_on {
                 diffusion
             } else {
                 0.0
             };
         }
     });
-    lane_sum(drho)
+    lane_sum(flux_sum) + lane_sum(diffusion_sum)
 }
 
 fn filter_due(params: &Params, control: &Control) -> bool {
