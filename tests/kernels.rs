@@ -529,8 +529,8 @@ fn soil_passes_match() {
 /// (`for_neighbours`), slot by slot, so only the summation order differs.
 #[test]
 fn lane_chunks_cover_the_neighbour_loop() {
-    use sph3::cpu::lanes::{LANES, for_neighbour_chunks};
-    use sph3::kernel::for_neighbours;
+    use sph3::cpu::lanes::{LANES, for_cell_chunks};
+    use sph3::kernel::{cell_coords, for_neighbours};
     let (_, cpu) = random_state(None, "cubic_spline");
     let (p, cs, cc, sorted) = (&cpu.params, &cpu.cell_start, &cpu.cell_count, &cpu.sorted);
     let mut visited = 0usize;
@@ -538,7 +538,7 @@ fn lane_chunks_cover_the_neighbour_loop() {
         let mut scalar = Vec::new();
         for_neighbours(pi.pos, p, cs, cc, sorted, |j| scalar.push(j as u32));
         let mut lanes = Vec::new();
-        for_neighbour_chunks(pi.pos, p, cs, cc, |k0, end| {
+        for_cell_chunks(cell_coords(pi.pos, p), p, cs, cc, |k0, end| {
             assert!(k0 < end);
             lanes.extend((k0..(k0 + LANES).min(end)).map(|k| sorted[k]));
         });
@@ -546,4 +546,33 @@ fn lane_chunks_cover_the_neighbour_loop() {
         visited += lanes.len();
     }
     assert!(visited > 20 * cpu.particles.len(), "{visited} candidates");
+}
+
+/// `by_cell` hands every particle to exactly one group, groups hold particles of one cell (the
+/// cell it names), and each result reaches its own particle.
+#[test]
+fn cell_groups_cover_every_particle_once() {
+    use sph3::cpu::lanes::{GROUP, by_cell};
+    use sph3::kernel::cell_coords;
+    let (_, cpu) = random_state(None, "cubic_spline");
+    let p = &cpu.params;
+    let groups = std::sync::Mutex::new(Vec::new());
+    let mut written = vec![None; cpu.particles.len()];
+    let group = |cell: [i32; 2], ids: &[usize], out: &mut [Option<usize>]| {
+        assert!(!ids.is_empty() && ids.len() <= GROUP && out.len() == ids.len());
+        for (o, &i) in out.iter_mut().zip(ids) {
+            assert_eq!(cell_coords(cpu.particles[i].pos, p), cell, "particle {i}");
+            *o = Some(i);
+        }
+        groups.lock().unwrap().push(ids.len());
+    };
+    by_cell(p, &cpu.particles, &cpu.sorted, group, |i, v| {
+        assert!(
+            written[i].replace(v).is_none(),
+            "particle {i} written twice"
+        );
+    });
+    assert!(written.iter().enumerate().all(|(i, w)| *w == Some(i)));
+    let sizes = groups.into_inner().unwrap();
+    assert!(sizes.iter().any(|&n| n > 1), "no cell shared");
 }

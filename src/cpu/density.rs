@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use super::lanes::{CellView, Fields, LANES, Lanes, for_neighbour_chunks, lane_sum, lanes};
+use super::lanes::{CellView, Fields, GROUP, LANES, by_cell, for_cell_chunks, lane_sum, lanes};
 use crate::kernel::{
     dot, eos_pressure, for_neighbours, hydrostatic_coef, hydrostatic_slope, kernel_grad_of,
     kernel_w, pow5,
@@ -11,7 +11,8 @@ use crate::kernel::{
 use crate::state::{Control, KERNEL_WENDLAND_C2, Params, Particle, Rate, SOIL, is_wall};
 
 /// Density rate from the kicked velocities, with hydrostatically corrected delta-SPH diffusion.
-/// Gathers `view` from the particles first, then runs the lane loop of [`continuity_at`].
+/// Gathers `view` from the particles first, then runs the lane loop of [`continuity_rates`], a
+/// cell's particles in pairs.
 #[allow(clippy::too_many_arguments)] // one argument per binding of the shader it twins
 pub fn continuity(
     params: &Params,
@@ -28,41 +29,65 @@ pub fn continuity(
     }
     view.gather(particles, sorted, Fields::Continuity);
     let view: &CellView = view;
-    rates.par_iter_mut().enumerate().for_each(|(i, out)| {
-        let pi = particles[i];
-        if is_wall(pi.phase) {
-            return;
+    let group = |cell: [i32; 2], ids: &[usize], out: &mut [Option<f32>]| {
+        let (mut moving, mut at, mut n) = ([0usize; GROUP], [0usize; GROUP], 0);
+        for (m, &i) in ids.iter().enumerate() {
+            out[m] = None;
+            if !is_wall(particles[i].phase) {
+                (moving[n], at[n]) = (i, m);
+                n += 1;
+            }
         }
-        out.drho = match params.kernel == KERNEL_WENDLAND_C2 {
-            true => continuity_at::<true>(params, pi, view, cell_count, cell_start),
-            false => continuity_at::<false>(params, pi, view, cell_count, cell_start),
+        let (p, v, cs, cc) = (params, view, cell_start, cell_count);
+        let rates = match (n, params.kernel == KERNEL_WENDLAND_C2) {
+            (0, _) => return,
+            (1, true) => continuity_rates::<1, true>(p, cell, moving, particles, v, cc, cs),
+            (1, false) => continuity_rates::<1, false>(p, cell, moving, particles, v, cc, cs),
+            (_, true) => continuity_rates::<2, true>(p, cell, moving, particles, v, cc, cs),
+            (_, false) => continuity_rates::<2, false>(p, cell, moving, particles, v, cc, cs),
         };
+        for q in 0..n {
+            out[at[q]] = Some(rates[q]);
+        }
+    };
+    by_cell(params, particles, sorted, group, |i, drho| {
+        rates[i].drho = drho
     });
 }
 
-/// d rho / dt of fluid particle `pi`: the WGSL loop's pair terms, summed in lanes.
+/// d rho / dt of the first `N` of the moving particles `ids`, which share the cell with
+/// coordinates `cell`: the WGSL loop's pair terms, summed in lanes, each chunk loaded once for
+/// all of them.
 #[inline(always)]
-fn continuity_at<const WENDLAND: bool>(
+fn continuity_rates<const N: usize, const WENDLAND: bool>(
     params: &Params,
-    pi: Particle,
+    cell: [i32; 2],
+    ids: [usize; GROUP],
+    particles: &[Particle],
     view: &CellView,
     cell_count: &[u32],
     cell_start: &[u32],
-) -> f32 {
+) -> [f32; GROUP] {
     let h = params.h;
     let support2 = 4.0 * h * h;
     let eps = 0.01 * h * h;
     let inv_h = 1.0 / h;
     let norm_h = params.kernel_norm * inv_h;
     let g = params.gravity;
-    let mat = params.materials[pi.phase as usize];
-    let delta_coef = 2.0 * mat.delta * h * mat.c0;
-    let delta_on = mat.delta > 0.0;
-    let hydro_coef = hydrostatic_coef(&mat);
+    let mut pis = [Particle::default(); N];
+    let (mut delta_coef, mut delta_on, mut hydro_coef) = ([0.0f32; N], [false; N], [0.0f32; N]);
+    for q in 0..N {
+        let pi = particles[ids[q]];
+        let mat = params.materials[pi.phase as usize];
+        pis[q] = pi;
+        delta_coef[q] = 2.0 * mat.delta * h * mat.c0;
+        delta_on[q] = mat.delta > 0.0;
+        hydro_coef[q] = hydrostatic_coef(&mat);
+    }
     // Flux and diffusion in separate lanes: two short add chains instead of one long one.
-    let mut flux_sum: Lanes = [0.0; LANES];
-    let mut diffusion_sum: Lanes = [0.0; LANES];
-    for_neighbour_chunks(pi.pos, params, cell_start, cell_count, |k0, end| {
+    let mut flux_sum = [[0.0f32; LANES]; N];
+    let mut diffusion_sum = [[0.0f32; LANES]; N];
+    for_cell_chunks(cell, params, cell_start, cell_count, |k0, end| {
         let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
         let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
         let (rho, vol, phase) = (
@@ -70,33 +95,40 @@ fn continuity_at<const WENDLAND: bool>(
             lanes(&view.vol, k0),
             lanes(&view.phase, k0),
         );
-        for l in 0..LANES {
-            let wall_j = is_wall(phase[l]);
-            let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
-            let r2 = dot(r, r);
-            let pair =
-                (k0 + l < end) & (r2 < support2) & (r2 != 0.0) & (wall_j | (phase[l] == pi.phase));
-            // Masked lanes take r = 2h so nothing below divides by zero.
-            let r2 = if pair { r2 } else { support2 };
-            let rr = r2.sqrt();
-            let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
-            let grad = [r[0] * s, r[1] * s];
-            let vj = if wall_j { [0.0, 0.0] } else { [vx[l], vy[l]] };
-            let flux = pi.rho * vol[l] * dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], grad);
-            // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
-            // rho_j)^5 so that its division joins the one by r^2 + eps.
-            let s5 = pow5(pi.rho + rho[l]);
-            let psi_s5 = (rho[l] - pi.rho) * s5 + hydro_coef * dot(g, r);
-            let diffusion = delta_coef * psi_s5 * (-dot(r, grad)) / (s5 * (r2 + eps)) * vol[l];
-            flux_sum[l] += if pair { flux } else { 0.0 };
-            diffusion_sum[l] += if pair & !wall_j & delta_on {
-                diffusion
-            } else {
-                0.0
-            };
+        for q in 0..N {
+            let pi = pis[q];
+            for l in 0..LANES {
+                let wall_j = is_wall(phase[l]);
+                let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
+                let r2 = dot(r, r);
+                let pair = (k0 + l < end)
+                    & (r2 < support2)
+                    & (r2 != 0.0)
+                    & (wall_j | (phase[l] == pi.phase));
+                // Masked lanes take r = 2h so nothing below divides by zero.
+                let r2 = if pair { r2 } else { support2 };
+                let rr = r2.sqrt();
+                let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
+                let grad = [r[0] * s, r[1] * s];
+                let vj = if wall_j { [0.0, 0.0] } else { [vx[l], vy[l]] };
+                let flux = pi.rho * vol[l] * dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], grad);
+                // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
+                // rho_j)^5 so that its division joins the one by r^2 + eps.
+                let s5 = pow5(pi.rho + rho[l]);
+                let psi_s5 = (rho[l] - pi.rho) * s5 + hydro_coef[q] * dot(g, r);
+                let diffusion =
+                    delta_coef[q] * psi_s5 * (-dot(r, grad)) / (s5 * (r2 + eps)) * vol[l];
+                flux_sum[q][l] += if pair { flux } else { 0.0 };
+                let diffuse = pair & !wall_j & delta_on[q];
+                diffusion_sum[q][l] += if diffuse { diffusion } else { 0.0 };
+            }
         }
     });
-    lane_sum(flux_sum) + lane_sum(diffusion_sum)
+    let mut out = [0.0f32; GROUP];
+    for q in 0..N {
+        out[q] = lane_sum(flux_sum[q]) + lane_sum(diffusion_sum[q]);
+    }
+    out
 }
 
 fn filter_due(params: &Params, control: &Control) -> bool {

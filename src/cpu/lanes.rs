@@ -8,7 +8,11 @@
 //! candidates `k0 + l` of every chunk and the lanes are added at the end, so a sum differs from
 //! the GPU's sequential one by rounding only; each pair's terms are bit-identical. LLVM turns
 //! the lane loops into SIMD where the target has 256-bit vectors (`.cargo/config.toml` builds
-//! for the host CPU).
+//! for the host CPU). Two particles of one cell share their neighbour block ([`by_cell`]): each
+//! chunk is loaded once for both, and their independent sums let the core overlap the
+//! divisions, which bound a single particle's loop by their latency.
+
+use rayon::prelude::*;
 
 use crate::kernel::{CELL_REACH, cell_coords, cell_id};
 use crate::state::{Params, Particle};
@@ -150,18 +154,18 @@ pub fn lanes<T: Copy + Default>(v: &[T], k0: usize) -> [T; LANES] {
     out
 }
 
-/// Visits the cell block around `pos` as `kernel::for_neighbours` does, but in chunks:
-/// `f(k0, end)` for each chunk of [`LANES`] slots starting at `k0` in a row whose slots end
-/// at `end` (lanes at `end` and beyond belong to the next row and must be masked).
+/// Visits the cell block around the cell with coordinates `c` as `kernel::for_neighbours`
+/// does, but in chunks: `f(k0, end)` for each chunk of [`LANES`] slots starting at `k0` in a
+/// row whose slots end at `end` (lanes at `end` and beyond belong to the next row and must be
+/// masked).
 #[inline(always)]
-pub fn for_neighbour_chunks(
-    pos: [f32; 2],
+pub fn for_cell_chunks(
+    c: [i32; 2],
     params: &Params,
     cell_start: &[u32],
     cell_count: &[u32],
     mut f: impl FnMut(usize, usize),
 ) {
-    let c = cell_coords(pos, params);
     let reach = CELL_REACH as i32;
     let nx = params.grid_dim[0] as i32;
     let ny = params.grid_dim[1] as i32;
@@ -176,6 +180,49 @@ pub fn for_neighbour_chunks(
         while k0 < end {
             f(k0, end);
             k0 += LANES;
+        }
+    }
+}
+
+/// Most particles of one cell whose sums share the chunk loads of [`by_cell`].
+pub const GROUP: usize = 2;
+
+/// Slots per parallel task of [`by_cell`].
+const BLOCK: usize = 256;
+
+/// Runs `group(cell, ids, out)` over the particles in cell order, in parallel: `ids` are up to
+/// [`GROUP`] consecutive cell-ordered particles of the cell with coordinates `cell` (they share
+/// its neighbour block, so one chunk load serves them all), `out` their results. Then hands each
+/// `Some` result to `write(i, value)`. A particle's sums do not depend on its group.
+pub fn by_cell<T: Send + Copy>(
+    params: &Params,
+    particles: &[Particle],
+    sorted: &[u32],
+    group: impl Fn([i32; 2], &[usize], &mut [Option<T>]) + Sync,
+    mut write: impl FnMut(usize, T),
+) {
+    let cell_of = |i: usize| cell_coords(particles[i].pos, params);
+    let mut results: Vec<Option<T>> = vec![None; sorted.len()];
+    results
+        .par_chunks_mut(BLOCK)
+        .zip(sorted.par_chunks(BLOCK))
+        .for_each(|(out, ids)| {
+            let mut k = 0;
+            while k < ids.len() {
+                let cell = cell_of(ids[k] as usize);
+                let mut members = [ids[k] as usize; GROUP];
+                let mut m = 1;
+                while m < GROUP && k + m < ids.len() && cell_of(ids[k + m] as usize) == cell {
+                    members[m] = ids[k + m] as usize;
+                    m += 1;
+                }
+                group(cell, &members[..m], &mut out[k..k + m]);
+                k += m;
+            }
+        });
+    for (&i, result) in sorted.iter().zip(results) {
+        if let Some(value) = result {
+            write(i as usize, value);
         }
     }
 }

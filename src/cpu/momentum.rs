@@ -2,9 +2,7 @@
 //! sum for water and air (in lanes, `lanes.rs`), the stress-tensor sum with artificial stress
 //! for soil.
 
-use rayon::prelude::*;
-
-use super::lanes::{CellView, Fields, LANES, Lanes, for_neighbour_chunks, lane_sum, lanes};
+use super::lanes::{CellView, Fields, GROUP, LANES, by_cell, for_cell_chunks, lane_sum, lanes};
 use crate::kernel::{dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w};
 use crate::state::{
     Control, KERNEL_WENDLAND_C2, Params, Particle, Rate, SOIL, Soil, WALL_FREE_SLIP, is_wall,
@@ -106,77 +104,122 @@ pub fn momentum(
     }
     view.gather(particles, sorted, Fields::Momentum);
     let view: &CellView = view;
-    rates.par_iter_mut().enumerate().for_each(|(i, out)| {
-        let pi = particles[i];
-        if is_wall(pi.phase) {
-            return;
-        }
+    let body_force = |pi: &Particle| {
         let mat = params.materials[pi.phase as usize];
-        let g = [
+        [
             params.gravity[0] - mat.damping * pi.vel[0],
             params.gravity[1] - mat.damping * pi.vel[1],
-        ];
-        let acc = if pi.phase == SOIL {
-            soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted)
-        } else if params.kernel == KERNEL_WENDLAND_C2 {
-            fluid_acceleration::<true>(params, pi, view, cell_count, cell_start)
-        } else {
-            fluid_acceleration::<false>(params, pi, view, cell_count, cell_start)
+        ]
+    };
+    let group = |cell: [i32; 2], ids: &[usize], out: &mut [Option<[f32; 2]>]| {
+        // Soil and walls one by one; the cell's fluid particles together.
+        let (mut fluid, mut at, mut n) = ([0usize; GROUP], [0usize; GROUP], 0);
+        for (m, &i) in ids.iter().enumerate() {
+            let pi = particles[i];
+            out[m] = None;
+            if pi.phase == SOIL {
+                let acc =
+                    soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted);
+                let g = body_force(&pi);
+                out[m] = Some([acc[0] + g[0], acc[1] + g[1]]);
+            } else if !is_wall(pi.phase) {
+                (fluid[n], at[n]) = (i, m);
+                n += 1;
+            }
+        }
+        let accs = match (n, params.kernel == KERNEL_WENDLAND_C2) {
+            (0, _) => return,
+            (1, true) => fluid_accelerations::<1, true>(
+                params, cell, fluid, particles, view, cell_count, cell_start,
+            ),
+            (1, false) => fluid_accelerations::<1, false>(
+                params, cell, fluid, particles, view, cell_count, cell_start,
+            ),
+            (_, true) => fluid_accelerations::<2, true>(
+                params, cell, fluid, particles, view, cell_count, cell_start,
+            ),
+            (_, false) => fluid_accelerations::<2, false>(
+                params, cell, fluid, particles, view, cell_count, cell_start,
+            ),
         };
-        out.acc = [acc[0] + g[0], acc[1] + g[1]];
+        for q in 0..n {
+            let g = body_force(&particles[fluid[q]]);
+            out[at[q]] = Some([accs[q][0] + g[0], accs[q][1] + g[1]]);
+        }
+    };
+    by_cell(params, particles, sorted, group, |i, acc| {
+        rates[i].acc = acc
     });
 }
 
-/// Pressure and viscous acceleration of water or air particle `pi` from its own material and
-/// the walls: the WGSL loop's pair terms, summed in lanes.
+/// Pressure and viscous accelerations of the first `N` of the water or air particles `ids`,
+/// which share the cell with coordinates `cell`, from their own material and the walls: the
+/// WGSL loop's pair terms, summed in lanes, each chunk loaded once for all of them (and their
+/// sums independent, so the core overlaps their divisions).
 #[inline(always)]
-fn fluid_acceleration<const WENDLAND: bool>(
+fn fluid_accelerations<const N: usize, const WENDLAND: bool>(
     params: &Params,
-    pi: Particle,
+    cell: [i32; 2],
+    ids: [usize; GROUP],
+    particles: &[Particle],
     view: &CellView,
     cell_count: &[u32],
     cell_start: &[u32],
-) -> [f32; 2] {
+) -> [[f32; 2]; GROUP] {
     let h = params.h;
     let support2 = 4.0 * h * h;
     let eps = 0.01 * h * h;
     let inv_h = 1.0 / h;
     let norm_h = params.kernel_norm * inv_h;
-    let mat = params.materials[pi.phase as usize];
-    let visc_coef = -mat.alpha * mat.c0 * h;
-    let p_over_rho2_i = pi.p / (pi.rho * pi.rho);
-    let mut acc_x: Lanes = [0.0; LANES];
-    let mut acc_y: Lanes = [0.0; LANES];
-    for_neighbour_chunks(pi.pos, params, cell_start, cell_count, |k0, end| {
+    let mut pis = [Particle::default(); N];
+    let mut visc_coef = [0.0f32; N];
+    let mut p_over_rho2_i = [0.0f32; N];
+    for q in 0..N {
+        let pi = particles[ids[q]];
+        let mat = params.materials[pi.phase as usize];
+        pis[q] = pi;
+        visc_coef[q] = -mat.alpha * mat.c0 * h;
+        p_over_rho2_i[q] = pi.p / (pi.rho * pi.rho);
+    }
+    let mut acc = [[[0.0f32; LANES]; 2]; N];
+    for_cell_chunks(cell, params, cell_start, cell_count, |k0, end| {
         let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
         let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
         let (rho, p_over_rho2) = (lanes(&view.rho, k0), lanes(&view.p_over_rho2, k0));
         let (mass, phase) = (lanes(&view.mass, k0), lanes(&view.phase, k0));
-        for l in 0..LANES {
-            let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
-            let r2 = dot(r, r);
-            let pair = (k0 + l < end)
-                & (r2 < support2)
-                & (r2 != 0.0)
-                & (is_wall(phase[l]) | (phase[l] == pi.phase));
-            // Masked lanes take r = 2h so nothing below divides by zero.
-            let r2 = if pair { r2 } else { support2 };
-            let rr = r2.sqrt();
-            let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
-            let grad = [r[0] * s, r[1] * s];
-            // -alpha c0 mu / rho_mean, mu = h min(vr, 0) / (r^2 + eps): approaching pairs only.
-            let vr = dot([pi.vel[0] - vx[l], pi.vel[1] - vy[l]], r).min(0.0);
-            let visc = visc_coef * vr / ((r2 + eps) * (0.5 * (pi.rho + rho[l])));
-            let visc = if phase[l] == WALL_FREE_SLIP {
-                0.0
-            } else {
-                visc
-            };
-            let f = mass[l] * (p_over_rho2_i + p_over_rho2[l] + visc);
-            let f = if pair { f } else { 0.0 };
-            acc_x[l] -= f * grad[0];
-            acc_y[l] -= f * grad[1];
+        for q in 0..N {
+            let pi = pis[q];
+            let [acc_x, acc_y] = &mut acc[q];
+            for l in 0..LANES {
+                let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
+                let r2 = dot(r, r);
+                let pair = (k0 + l < end)
+                    & (r2 < support2)
+                    & (r2 != 0.0)
+                    & (is_wall(phase[l]) | (phase[l] == pi.phase));
+                // Masked lanes take r = 2h so nothing below divides by zero.
+                let r2 = if pair { r2 } else { support2 };
+                let rr = r2.sqrt();
+                let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
+                let grad = [r[0] * s, r[1] * s];
+                // -alpha c0 mu / rho_mean, mu = h min(vr, 0) / (r^2 + eps): approaching pairs only.
+                let vr = dot([pi.vel[0] - vx[l], pi.vel[1] - vy[l]], r).min(0.0);
+                let visc = visc_coef[q] * vr / ((r2 + eps) * (0.5 * (pi.rho + rho[l])));
+                let visc = if phase[l] == WALL_FREE_SLIP {
+                    0.0
+                } else {
+                    visc
+                };
+                let f = mass[l] * (p_over_rho2_i[q] + p_over_rho2[l] + visc);
+                let f = if pair { f } else { 0.0 };
+                acc_x[l] -= f * grad[0];
+                acc_y[l] -= f * grad[1];
+            }
         }
     });
-    [lane_sum(acc_x), lane_sum(acc_y)]
+    let mut out = [[0.0f32; 2]; GROUP];
+    for q in 0..N {
+        out[q] = [lane_sum(acc[q][0]), lane_sum(acc[q][1])];
+    }
+    out
 }
