@@ -144,6 +144,23 @@ pub fn for_neighbours(
     mut f: impl FnMut(usize),
 ) {
     let c = cell_coords(pos, params);
+    for_neighbour_rows(c, params, cell_start, cell_count, |start, end| {
+        for &j in &sorted[start..end] {
+            f(j as usize);
+        }
+    });
+}
+
+/// The rows of the cell block around the cell with coordinates `c`, bottom to top: `f(start,
+/// end)` with the row's slot range in `sorted` (`neighbours.wgsl: neighbour_row`).
+#[inline(always)]
+pub fn for_neighbour_rows(
+    c: [i32; 2],
+    params: &Params,
+    cell_start: &[u32],
+    cell_count: &[u32],
+    mut f: impl FnMut(usize, usize),
+) {
     let reach = CELL_REACH as i32;
     let nx = params.grid_dim[0] as i32;
     let ny = params.grid_dim[1] as i32;
@@ -155,9 +172,7 @@ pub fn for_neighbours(
         let last = cell_id([(c[0] + reach).min(nx - 1), y], params) as usize;
         let start = cell_start[first] as usize;
         let end = (cell_start[last] + cell_count[last]) as usize;
-        for &j in &sorted[start..end] {
-            f(j as usize);
-        }
+        f(start, end);
     }
 }
 

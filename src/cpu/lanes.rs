@@ -14,7 +14,7 @@
 
 use rayon::prelude::*;
 
-use crate::kernel::{CELL_REACH, cell_coords, cell_id};
+use crate::kernel::{cell_coords, for_neighbour_rows};
 use crate::state::{Params, Particle};
 
 /// Width of a lane chunk.
@@ -166,22 +166,13 @@ pub fn for_cell_chunks(
     cell_count: &[u32],
     mut f: impl FnMut(usize, usize),
 ) {
-    let reach = CELL_REACH as i32;
-    let nx = params.grid_dim[0] as i32;
-    let ny = params.grid_dim[1] as i32;
-    for y in c[1] - reach..=c[1] + reach {
-        if y < 0 || y >= ny {
-            continue;
-        }
-        let first = cell_id([(c[0] - reach).max(0), y], params) as usize;
-        let last = cell_id([(c[0] + reach).min(nx - 1), y], params) as usize;
-        let end = (cell_start[last] + cell_count[last]) as usize;
-        let mut k0 = cell_start[first] as usize;
+    for_neighbour_rows(c, params, cell_start, cell_count, |start, end| {
+        let mut k0 = start;
         while k0 < end {
             f(k0, end);
             k0 += LANES;
         }
-    }
+    });
 }
 
 /// Most particles of one cell whose sums share the chunk loads of [`by_cell`].
