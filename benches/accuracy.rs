@@ -64,6 +64,38 @@ fn start(scene: &Scene, backend: BackendChoice) -> Option<Simulation> {
     }
 }
 
+impl Row {
+    /// The row of a finished run of `scene` that took `wall_s`.
+    #[allow(clippy::too_many_arguments)]
+    fn measured(
+        case: &'static str,
+        sim: &mut Simulation,
+        scene: &Scene,
+        resolution: f64,
+        cfl: f64,
+        wall_s: f64,
+        error: f64,
+        fronts: Vec<f64>,
+    ) -> Row {
+        let steps = sim.steps().unwrap();
+        Row {
+            case,
+            backend: sim.backend_kind(),
+            adapter: sim.adapter(),
+            resolution,
+            dx: scene.dx,
+            cfl,
+            particles: scene.moving_count(),
+            steps,
+            wall_s,
+            rate: scene.moving_count() as f64 * steps as f64 / wall_s,
+            error,
+            fronts,
+            error_vs_finest: None,
+        }
+    }
+}
+
 fn dam_break(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
     let scene = case("dam_break", |v| {
         let dx = A / resolution;
@@ -96,21 +128,16 @@ fn dam_break(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
         .sum::<f64>()
         / MM.len() as f64)
         .sqrt();
-    Some(Row {
-        case: "dam_break",
-        backend: sim.backend_kind(),
-        adapter: sim.adapter(),
+    Some(Row::measured(
+        "dam_break",
+        &mut sim,
+        &scene,
         resolution,
-        dx: scene.dx,
         cfl,
-        particles: scene.moving_count(),
-        steps: sim.steps().unwrap(),
         wall_s,
-        rate: scene.moving_count() as f64 * sim.steps().unwrap() as f64 / wall_s,
         error,
         fronts,
-        error_vs_finest: None,
-    })
+    ))
 }
 
 fn tank(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
@@ -125,21 +152,16 @@ fn tank(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
     sim.advance_to(10.0 / (G / H).sqrt()).unwrap();
     let ps = sim.particles().unwrap();
     let wall_s = clock.elapsed().as_secs_f64();
-    Some(Row {
-        case: "hydrostatic",
-        backend: sim.backend_kind(),
-        adapter: sim.adapter(),
+    Some(Row::measured(
+        "hydrostatic",
+        &mut sim,
+        &scene,
         resolution,
-        dx: scene.dx,
         cfl,
-        particles: scene.moving_count(),
-        steps: sim.steps().unwrap(),
         wall_s,
-        rate: scene.moving_count() as f64 * sim.steps().unwrap() as f64 / wall_s,
-        error: tank_bulk_error(&scene, &ps),
-        fronts: Vec::new(),
-        error_vs_finest: None,
-    })
+        tank_bulk_error(&scene, &ps),
+        Vec::new(),
+    ))
 }
 
 fn granular(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
@@ -156,21 +178,16 @@ fn granular(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
     let ps = sim.particles().unwrap();
     let wall_s = clock.elapsed().as_secs_f64();
     let runout = front(&scene, &ps, SOIL);
-    Some(Row {
-        case: "granular_collapse",
-        backend: sim.backend_kind(),
-        adapter: sim.adapter(),
+    Some(Row::measured(
+        "granular_collapse",
+        &mut sim,
+        &scene,
         resolution,
-        dx: scene.dx,
         cfl,
-        particles: scene.moving_count(),
-        steps: sim.steps().unwrap(),
         wall_s,
-        rate: scene.moving_count() as f64 * sim.steps().unwrap() as f64 / wall_s,
-        error: (runout - RUNOUT).abs() / RUNOUT,
-        fronts: vec![runout / RUNOUT],
-        error_vs_finest: None,
-    })
+        (runout - RUNOUT).abs() / RUNOUT,
+        vec![runout / RUNOUT],
+    ))
 }
 
 /// Runs a resolution sweep at CFL 0.2 and a CFL sweep at the middle resolution.

@@ -32,7 +32,6 @@ pub fn continuity(
     let group = |cell: [i32; 2], ids: &[usize], out: &mut [Option<f32>]| {
         let (mut moving, mut at, mut n) = ([0usize; GROUP], [0usize; GROUP], 0);
         for (m, &i) in ids.iter().enumerate() {
-            out[m] = None;
             if !is_wall(particles[i].phase) {
                 (moving[n], at[n]) = (i, m);
                 n += 1;

@@ -183,8 +183,9 @@ const BLOCK: usize = 256;
 
 /// Runs `group(cell, ids, out)` over the particles in cell order, in parallel: `ids` are up to
 /// [`GROUP`] consecutive cell-ordered particles of the cell with coordinates `cell` (they share
-/// its neighbour block, so one chunk load serves them all), `out` their results. Then hands each
-/// `Some` result to `write(i, value)`. A particle's sums do not depend on its group.
+/// its neighbour block, so one chunk load serves them all), `out` their results, `None` on
+/// entry (a group leaves the particles it skips so). Then hands each `Some` result to
+/// `write(i, value)`. A particle's sums do not depend on its group.
 pub fn by_cell<T: Send + Copy>(
     params: &Params,
     particles: &[Particle],

@@ -116,7 +116,6 @@ pub fn momentum(
         let (mut fluid, mut at, mut n) = ([0usize; GROUP], [0usize; GROUP], 0);
         for (m, &i) in ids.iter().enumerate() {
             let pi = particles[i];
-            out[m] = None;
             if pi.phase == SOIL {
                 let acc =
                     soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted);
