@@ -2,40 +2,54 @@
 
 use rayon::prelude::*;
 
-use crate::state::{Control, Params, Particle, Rate, is_wall};
+use crate::state::{Control, MATERIAL_SLOTS, Params, Particle, Rate, is_wall};
 
 /// Workgroup size of the partial reduction.
 pub const DT_GROUP: usize = 64;
 const BIG: f32 = 1e30;
 
-fn particle_dt(params: &Params, p: &Particle, rate: &Rate) -> f32 {
-    if is_wall(p.phase) {
-        return BIG;
-    }
-    let h = params.h;
-    let c0 = params.materials[p.phase as usize].c0;
-    let speed = (p.vel[0] * p.vel[0] + p.vel[1] * p.vel[1]).sqrt();
-    let mut dt = params.cfl * h / (c0 + speed);
-    let a = (rate.acc[0] * rate.acc[0] + rate.acc[1] * rate.acc[1]).sqrt();
-    if a > 0.0 {
-        dt = dt.min(0.25 * (h / a).sqrt());
-    }
-    dt
-}
-
-/// Minimum step limit of each group of `DT_GROUP` particles.
+/// Minimum step limit of each group of `DT_GROUP` particles: the WGSL pass's per-particle
+/// min(cfl h / (c0 + |v|), 0.25 sqrt(h / |a|)), reduced without a root or a division per
+/// particle. Both limits are non-increasing in |v|^2 and |a|^2, and every f32 operation in
+/// them is correctly rounded and monotone, so the minimum over particles is, bit for bit, the
+/// limit at the largest |v|^2 of each material and the largest |a|^2.
 pub fn dt_partial(
     params: &Params,
     particles: &[Particle],
     rates: &[Rate],
     dt_partials: &mut [f32],
 ) {
+    let h = params.h;
     dt_partials.par_iter_mut().enumerate().for_each(|(g, out)| {
         let lo = (g * DT_GROUP).min(particles.len());
         let hi = ((g + 1) * DT_GROUP).min(particles.len());
-        *out = (lo..hi)
-            .map(|i| particle_dt(params, &particles[i], &rates[i]))
-            .fold(BIG, f32::min);
+        // -1: no particle of the material. f32::max skips a NaN |v|^2 as f32::min skips the
+        // NaN limit it gives.
+        let mut v2_max = [-1.0f32; MATERIAL_SLOTS];
+        let mut a2_max = 0.0f32;
+        for (p, rate) in particles[lo..hi].iter().zip(&rates[lo..hi]) {
+            if is_wall(p.phase) {
+                continue;
+            }
+            let v2 = p.vel[0] * p.vel[0] + p.vel[1] * p.vel[1];
+            for (m, max) in v2_max.iter_mut().enumerate() {
+                if p.phase as usize == m {
+                    *max = max.max(v2);
+                }
+            }
+            a2_max = a2_max.max(rate.acc[0] * rate.acc[0] + rate.acc[1] * rate.acc[1]);
+        }
+        let mut dt = BIG;
+        for (mat, &v2) in params.materials.iter().zip(&v2_max) {
+            if v2 >= 0.0 {
+                dt = dt.min(params.cfl * h / (mat.c0 + v2.sqrt()));
+            }
+        }
+        let a = a2_max.sqrt();
+        if a > 0.0 {
+            dt = dt.min(0.25 * (h / a).sqrt());
+        }
+        *out = dt;
     });
 }
 
@@ -59,4 +73,78 @@ pub fn dt_final(params: &Params, control: &mut Control, dt_partials: &[f32]) {
         control.step += 1;
     }
     control.dt = dt;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::{AIR, SOIL, WALL_NO_SLIP, WATER};
+
+    /// The WGSL pass's limit of one particle.
+    fn particle_dt(params: &Params, p: &Particle, rate: &Rate) -> f32 {
+        if is_wall(p.phase) {
+            return BIG;
+        }
+        let h = params.h;
+        let c0 = params.materials[p.phase as usize].c0;
+        let speed = (p.vel[0] * p.vel[0] + p.vel[1] * p.vel[1]).sqrt();
+        let mut dt = params.cfl * h / (c0 + speed);
+        let a = (rate.acc[0] * rate.acc[0] + rate.acc[1] * rate.acc[1]).sqrt();
+        if a > 0.0 {
+            dt = dt.min(0.25 * (h / a).sqrt());
+        }
+        dt
+    }
+
+    /// The reduction over squared magnitudes gives the per-particle minimum bit for bit, for
+    /// mixed materials, walls, particles at rest and groups of walls only.
+    #[test]
+    fn partials_equal_the_per_particle_minimum() {
+        let mut params = Params {
+            h: 0.013,
+            cfl: 0.2,
+            ..Default::default()
+        };
+        for (m, c0) in [(WATER, 40.0), (SOIL, 300.0), (AIR, 55.0)] {
+            params.materials[m as usize].c0 = c0;
+        }
+        let mut seed = 12345u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let n = 50 * DT_GROUP + 17;
+        let mut particles = vec![Particle::default(); n];
+        let mut rates = vec![Rate::default(); n];
+        for (i, (p, r)) in particles.iter_mut().zip(rates.iter_mut()).enumerate() {
+            let group = i / DT_GROUP;
+            p.phase = match (group % 7, (next() * 4.0) as u32) {
+                (0, _) => WALL_NO_SLIP,
+                (_, 0) => WATER,
+                (_, 1) => SOIL,
+                (_, 2) => AIR,
+                _ => WALL_NO_SLIP,
+            };
+            let scale = 10f32.powi((next() * 8.0) as i32 - 4);
+            p.vel = [scale * (next() - 0.5), scale * (next() - 0.5)];
+            if group % 5 != 1 {
+                r.acc = [1e3 * scale * (next() - 0.5), 1e3 * scale * (next() - 0.5)];
+            }
+        }
+        // A NaN velocity (the health check's business) is skipped, as its NaN limit is.
+        particles[3 * DT_GROUP + 5].vel[0] = f32::NAN;
+        particles[3 * DT_GROUP + 5].phase = WATER;
+        let mut partials = vec![0.0f32; n.div_ceil(DT_GROUP)];
+        dt_partial(&params, &particles, &rates, &mut partials);
+        for (g, &got) in partials.iter().enumerate() {
+            let range = g * DT_GROUP..((g + 1) * DT_GROUP).min(n);
+            let want = range
+                .map(|i| particle_dt(&params, &particles[i], &rates[i]))
+                .fold(BIG, f32::min);
+            assert_eq!(got.to_bits(), want.to_bits(), "group {g}: {got} vs {want}");
+        }
+        assert!(partials.contains(&BIG) && partials.iter().any(|&d| d < BIG));
+    }
 }
