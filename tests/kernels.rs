@@ -566,7 +566,7 @@ fn cell_groups_cover_every_particle_once() {
         }
         groups.lock().unwrap().push(ids.len());
     };
-    by_cell(p, &cpu.particles, &cpu.sorted, group, |i, v| {
+    by_cell(p, &cpu.particle_cell, &cpu.sorted, group, |i, v| {
         assert!(
             written[i].replace(v).is_none(),
             "particle {i} written twice"

@@ -19,6 +19,7 @@ pub fn continuity(
     control: &Control,
     particles: &[Particle],
     view: &mut CellView,
+    particle_cell: &[u32],
     cell_count: &[u32],
     cell_start: &[u32],
     sorted: &[u32],
@@ -49,7 +50,7 @@ pub fn continuity(
             out[at[q]] = Some(rates[q]);
         }
     };
-    by_cell(params, particles, sorted, group, |i, drho| {
+    by_cell(params, particle_cell, sorted, group, |i, drho| {
         rates[i].drho = drho
     });
 }

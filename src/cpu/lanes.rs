@@ -14,7 +14,7 @@
 
 use rayon::prelude::*;
 
-use crate::kernel::{cell_coords, for_neighbour_rows};
+use crate::kernel::for_neighbour_rows;
 use crate::state::{Params, Particle};
 
 /// Width of a lane chunk.
@@ -185,15 +185,16 @@ const BLOCK: usize = 256;
 /// [`GROUP`] consecutive cell-ordered particles of the cell with coordinates `cell` (they share
 /// its neighbour block, so one chunk load serves them all), `out` their results, `None` on
 /// entry (a group leaves the particles it skips so). Then hands each `Some` result to
-/// `write(i, value)`. A particle's sums do not depend on its group.
+/// `write(i, value)`. A particle's sums do not depend on its group. `particle_cell` holds each
+/// particle's cell id from this step's `count_cells` (the cell of its current position).
 pub fn by_cell<T: Send + Copy>(
     params: &Params,
-    particles: &[Particle],
+    particle_cell: &[u32],
     sorted: &[u32],
     group: impl Fn([i32; 2], &[usize], &mut [Option<T>]) + Sync,
     mut write: impl FnMut(usize, T),
 ) {
-    let cell_of = |i: usize| cell_coords(particles[i].pos, params);
+    let nx = params.grid_dim[0];
     let mut results: Vec<Option<T>> = vec![None; sorted.len()];
     results
         .par_chunks_mut(BLOCK)
@@ -201,14 +202,15 @@ pub fn by_cell<T: Send + Copy>(
         .for_each(|(out, ids)| {
             let mut k = 0;
             while k < ids.len() {
-                let cell = cell_of(ids[k] as usize);
+                let cell = particle_cell[ids[k] as usize];
                 let mut members = [ids[k] as usize; GROUP];
                 let mut m = 1;
-                while m < GROUP && k + m < ids.len() && cell_of(ids[k + m] as usize) == cell {
+                while m < GROUP && k + m < ids.len() && particle_cell[ids[k + m] as usize] == cell {
                     members[m] = ids[k + m] as usize;
                     m += 1;
                 }
-                group(cell, &members[..m], &mut out[k..k + m]);
+                let coords = [(cell % nx) as i32, (cell / nx) as i32];
+                group(coords, &members[..m], &mut out[k..k + m]);
                 k += m;
             }
         });

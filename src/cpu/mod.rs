@@ -148,6 +148,7 @@ impl CpuBackend {
                 c,
                 &self.particles,
                 &mut self.view,
+                &self.particle_cell,
                 &self.cell_count,
                 &self.cell_start,
                 &self.sorted,
@@ -164,6 +165,7 @@ impl CpuBackend {
                 c,
                 &self.particles,
                 &mut self.view,
+                &self.particle_cell,
                 &self.cell_count,
                 &self.cell_start,
                 &self.sorted,
@@ -233,18 +235,23 @@ impl Backend for CpuBackend {
         self.control.dt = 0.0;
         self.control.target = duration as f32;
         let max_steps = step_limit(duration, self.dt_bound);
-        let mut taken = 0u64;
-        while !self.control.done() {
-            self.step();
-            taken += 1;
-            if taken > max_steps {
-                return Err(Error::Unstable(format!(
-                    "the time step collapsed: {taken} steps covered only {} of {duration} s",
-                    self.control.elapsed
-                )));
+        // The steps run on a pool thread: a parallel pass started there costs a few
+        // microseconds, one started from outside the pool several times that (the pool must
+        // pick the job up and wake the caller), and a step has a dozen of them.
+        rayon::scope(|_| {
+            let mut taken = 0u64;
+            while !self.control.done() {
+                self.step();
+                taken += 1;
+                if taken > max_steps {
+                    return Err(Error::Unstable(format!(
+                        "the time step collapsed: {taken} steps covered only {} of {duration} s",
+                        self.control.elapsed
+                    )));
+                }
             }
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     fn steps(&mut self) -> Result<u64> {

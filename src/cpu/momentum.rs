@@ -93,6 +93,7 @@ pub fn momentum(
     control: &Control,
     particles: &[Particle],
     view: &mut CellView,
+    particle_cell: &[u32],
     cell_count: &[u32],
     cell_start: &[u32],
     sorted: &[u32],
@@ -146,7 +147,7 @@ pub fn momentum(
             out[at[q]] = Some([accs[q][0] + g[0], accs[q][1] + g[1]]);
         }
     };
-    by_cell(params, particles, sorted, group, |i, acc| {
+    by_cell(params, particle_cell, sorted, group, |i, acc| {
         rates[i].acc = acc
     });
 }
