@@ -19,7 +19,7 @@ use crate::params::{WORKGROUP, params_for};
 use crate::profile::{PassTiming, Profile};
 use crate::scene::Scene;
 use crate::schedule::{HEALTH_PASSES, Pass, step_passes};
-use crate::state::{Control, Health, Params, Particle, Rate, Soil};
+use crate::state::{Control, Health, Params, Particle, Rate, Soil, is_wall};
 use lanes::CellView;
 
 /// The scene's soil records, or one unused record for a scene without soil (the GPU binds a
@@ -48,6 +48,8 @@ pub struct CpuBackend {
     pub cell_start: Vec<u32>,
     pub cell_cursor: Vec<u32>,
     pub sorted: Vec<u32>,
+    /// Ids of the wall particles (walls never change phase).
+    pub walls: Vec<u32>,
     /// Cell-ordered copy of the particles for the lane loops, rebuilt by each pass that reads it.
     pub view: CellView,
     pub rho_scratch: Vec<f32>,
@@ -81,6 +83,9 @@ impl CpuBackend {
             cell_start: vec![0; cells],
             cell_cursor: vec![0; cells],
             sorted: vec![0; n],
+            walls: (0..n as u32)
+                .filter(|&i| is_wall(scene.particles[i as usize].phase))
+                .collect(),
             view: CellView::default(),
             rho_scratch: vec![0.0; n],
             dt_partials: vec![0.0; n.div_ceil(WORKGROUP as usize).max(1)],
@@ -139,6 +144,7 @@ impl CpuBackend {
                 p,
                 c,
                 &mut self.particles,
+                &self.walls,
                 &self.cell_count,
                 &self.cell_start,
                 &self.sorted,
@@ -175,6 +181,7 @@ impl CpuBackend {
                 p,
                 c,
                 &self.particles,
+                &self.walls,
                 &self.cell_count,
                 &self.cell_start,
                 &self.sorted,

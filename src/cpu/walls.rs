@@ -4,17 +4,19 @@
 use rayon::prelude::*;
 
 use crate::kernel::{eos_density, for_neighbours, kernel_w};
-use crate::state::{AIR, Control, Params, Particle, SOIL, Soil, WALL_NO_SLIP, WATER, is_wall};
+use crate::state::{AIR, Control, Params, Particle, SOIL, Soil, WALL_NO_SLIP, WATER};
 
 fn is_fluid(phase: u32) -> bool {
     phase == WATER || phase == AIR
 }
 
-/// Extrapolates pressure (Adami et al. 2012), density and no-slip velocity onto wall particles.
+/// Extrapolates pressure (Adami et al. 2012), density and no-slip velocity onto the wall
+/// particles `walls` (ids).
 pub fn wall_state(
     params: &Params,
     control: &Control,
     particles: &mut [Particle],
+    walls: &[u32],
     cell_count: &[u32],
     cell_start: &[u32],
     sorted: &[u32],
@@ -25,11 +27,10 @@ pub fn wall_state(
     let h = params.h;
     let support2 = 4.0 * h * h;
     let src: &[Particle] = particles;
-    let updates: Vec<(usize, f32, [f32; 2])> = (0..src.len())
-        .into_par_iter()
-        .filter(|&i| is_wall(src[i].phase))
-        .map(|i| {
-            let pi = src[i];
+    let updates: Vec<(f32, f32, [f32; 2])> = walls
+        .par_iter()
+        .map(|&i| {
+            let pi = src[i as usize];
             let mut sum_w = 0.0f32;
             let mut sum_pw = 0.0f32;
             let mut sum_rho_r = [0.0f32; 2];
@@ -61,13 +62,13 @@ pub fn wall_state(
                     v = [-sum_vw[0] / sum_w, -sum_vw[1] / sum_w];
                 }
             }
-            (i, p, v)
+            // The inverse equation of state (a power) in the parallel part.
+            (p, eos_density(p, &params.materials[0]), v)
         })
         .collect();
-    for (i, p, v) in updates {
-        particles[i].p = p;
-        particles[i].rho = eos_density(p, &params.materials[0]);
-        particles[i].vel = v;
+    for (&i, (p, rho, v)) in walls.iter().zip(updates) {
+        let pi = &mut particles[i as usize];
+        (pi.p, pi.rho, pi.vel) = (p, rho, v);
     }
 }
 
@@ -85,11 +86,13 @@ pub fn reflect_stress(s: [f32; 3], n: [f32; 2]) -> [f32; 3] {
 
 /// Mirrors the soil's Shepard-mean stress and velocity onto wall particles: no-slip walls take
 /// sigma_f and -v_f, free-slip walls their reflections across the wall plane (normal: the mean
-/// of x_w - x_j), then the isotropic hydrostatic correction.
+/// of x_w - x_j), then the isotropic hydrostatic correction. `walls`: the wall particles' ids.
+#[allow(clippy::too_many_arguments)] // the shader's bindings, and the wall ids
 pub fn wall_stress(
     params: &Params,
     control: &Control,
     particles: &[Particle],
+    walls: &[u32],
     cell_count: &[u32],
     cell_start: &[u32],
     sorted: &[u32],
@@ -101,11 +104,10 @@ pub fn wall_stress(
     let h = params.h;
     let support2 = 4.0 * h * h;
     let read: &[Soil] = soil;
-    let updates: Vec<(usize, [f32; 4], [f32; 2])> = (0..particles.len())
-        .into_par_iter()
-        .filter(|&i| is_wall(particles[i].phase))
-        .map(|i| {
-            let pi = particles[i];
+    let updates: Vec<([f32; 4], [f32; 2])> = walls
+        .par_iter()
+        .map(|&i| {
+            let pi = particles[i as usize];
             let mut sum_w = 0.0f32;
             let mut sum_sw = [0.0f32; 4];
             let mut sum_rw = [0.0f32; 2];
@@ -158,12 +160,11 @@ pub fn wall_stress(
                     stress[k] = sf[k] - iso[k];
                 }
             }
-            (i, stress, v)
+            (stress, v)
         })
         .collect();
-    for (i, stress, v) in updates {
-        soil[i].stress = stress;
-        soil[i].wall_vel = v;
+    for (&i, (stress, v)) in walls.iter().zip(updates) {
+        (soil[i as usize].stress, soil[i as usize].wall_vel) = (stress, v);
     }
 }
 
