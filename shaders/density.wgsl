@@ -52,20 +52,21 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
                 continue;
             }
             let rr = sqrt(r2);
-            let grad = r * kernel_grad(rr, 1.0 / rr, inv_h, norm_h, params.kernel);
+            // grad W = r s: the sums below take r . v and r . r times s, not grad W itself.
+            let s = kernel_grad(rr, 1.0 / rr, inv_h, norm_h, params.kernel);
             let vol_j = pj.mass / pj.rho;
             // Walls are at rest.
             var vj = pj.vel;
             if (wall_j) {
                 vj = vec2<f32>(0.0);
             }
-            drho += pi.rho * vol_j * dot(pi.vel - vj, grad);
+            drho += pi.rho * vol_j * (s * dot(pi.vel - vj, r));
             if (!wall_j && mat.delta > 0.0) {
                 // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
                 // rho_j)^5 so that its division joins the one by r^2 + eps.
                 let s5 = pow5(pi.rho + pj.rho);
                 let psi_s5 = (pj.rho - pi.rho) * s5 + hydro_coef * dot(params.gravity, r);
-                drho += delta_coef * psi_s5 * (-dot(r, grad)) / (s5 * (r2 + eps)) * vol_j;
+                drho += delta_coef * psi_s5 * (-(r2 * s)) / (s5 * (r2 + eps)) * vol_j;
             }
         }
     }

@@ -108,16 +108,15 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
                 // Masked lanes take r = 2h so nothing below divides by zero.
                 let r2 = if pair { r2 } else { support2 };
                 let rr = r2.sqrt();
+                // grad W = r s: the sums take r . v and r . r times s (as the WGSL loop does).
                 let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
-                let grad = [r[0] * s, r[1] * s];
-                let vj = if wall_j { [0.0, 0.0] } else { [vx[l], vy[l]] };
-                let flux = pi.rho * vol[l] * dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], grad);
+                // The view holds walls at rest (zero velocity), as the WGSL loop sets them.
+                let flux = pi.rho * vol[l] * (s * dot([pi.vel[0] - vx[l], pi.vel[1] - vy[l]], r));
                 // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
                 // rho_j)^5 so that its division joins the one by r^2 + eps.
                 let s5 = pow5(pi.rho + rho[l]);
                 let psi_s5 = (rho[l] - pi.rho) * s5 + hydro_coef[q] * dot(g, r);
-                let diffusion =
-                    delta_coef[q] * psi_s5 * (-dot(r, grad)) / (s5 * (r2 + eps)) * vol[l];
+                let diffusion = delta_coef[q] * psi_s5 * (-(r2 * s)) / (s5 * (r2 + eps)) * vol[l];
                 flux_sum[q][l] += if pair { flux } else { 0.0 };
                 let diffuse = pair & !wall_j & delta_on[q];
                 diffusion_sum[q][l] += if diffuse { diffusion } else { 0.0 };

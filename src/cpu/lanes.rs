@@ -15,7 +15,7 @@
 use rayon::prelude::*;
 
 use crate::kernel::for_neighbour_rows;
-use crate::state::{Params, Particle};
+use crate::state::{Params, Particle, is_wall};
 
 /// Width of a lane chunk.
 pub const LANES: usize = 8;
@@ -46,7 +46,7 @@ pub struct CellView {
 pub enum Fields {
     /// Momentum: positions, velocities, density, p / rho^2, mass and phase.
     Momentum,
-    /// Continuity: positions, velocities, density, volume and phase.
+    /// Continuity: positions, velocities (zero for walls), density, volume and phase.
     Continuity,
 }
 
@@ -102,7 +102,13 @@ fn gather_range(out: FieldsMut, particles: &[Particle], sorted: &[u32], fields: 
                 p_over_rho2[k] = p.p / (p.rho * p.rho);
                 mass[k] = p.mass;
             }
-            Fields::Continuity => vol[k] = p.mass / p.rho,
+            Fields::Continuity => {
+                vol[k] = p.mass / p.rho;
+                // Walls are at rest in the continuity equation.
+                if is_wall(p.phase) {
+                    (vx[k], vy[k]) = (0.0, 0.0);
+                }
+            }
         }
     }
 }
