@@ -6,9 +6,9 @@
 //! sweep, on both backends. Writes `docs/accuracy.csv` and one
 //! log-log plot of error against wall time per case, `docs/accuracy_<case>.svg`.
 //!
-//! `cargo bench --bench accuracy` (add `-- --cpu-only` to skip the GPU, `-- --plot-only` to
-//! redraw the plots from the CSV, `-- --only CASE` to rerun one case and keep the CSV's rows
-//! of the others).
+//! `cargo bench --bench accuracy` (add `-- --cpu-only` to rerun the CPU rows only, `--
+//! --plot-only` to redraw the plots from the CSV, `-- --only CASE` to rerun one case; rows not
+//! rerun stay as the CSV has them).
 
 mod common;
 
@@ -101,8 +101,9 @@ fn dam_break(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
         let dx = A / resolution;
         v["particle_spacing"] = serde_json::json!(dx);
         v["run"]["cfl"] = serde_json::json!(cfl);
-        // Room for the wall layers (ceil(2h / dx) of them) at coarse spacings.
-        v["domain"] = serde_json::json!({"min": [-4.0 * dx, -4.0 * dx], "max": [5.0 * A + 4.0 * dx, 4.0 * A]});
+        // Room for the wall layers (ceil(2h / dx) of them) at coarse spacings, around the
+        // case's tank (5a by 6a).
+        v["domain"] = serde_json::json!({"min": [-4.0 * dx, -4.0 * dx], "max": [5.0 * A + 4.0 * dx, 6.0 * A + 4.0 * dx]});
     });
     let mut sim = start(&scene, backend)?;
     let t_scale = (A / (2.0 * G)).sqrt();
@@ -280,12 +281,15 @@ fn main() {
         let known = ["dam_break", "hydrostatic", "granular_collapse"];
         assert!(known.contains(&case), "--only {case}: one of {known:?}");
     }
-    let mut rows: Vec<Row> = match only {
-        Some(case) => read_csv(&format!("{docs}/accuracy.csv"))
+    // Rows of the cases and backends not rerun stay as the CSV has them.
+    let cpu_only = backends.len() == 1;
+    let rerun = |r: &Row| only.is_none_or(|c| r.case == c) && (!cpu_only || r.backend == "cpu");
+    let mut rows: Vec<Row> = match only.is_some() || cpu_only {
+        true => read_csv(&format!("{docs}/accuracy.csv"))
             .into_iter()
-            .filter(|r| r.case != case)
+            .filter(|r| !rerun(r))
             .collect(),
-        None => Vec::new(),
+        false => Vec::new(),
     };
     for &b in &backends {
         if only.is_none_or(|c| c == "dam_break") {
