@@ -19,7 +19,7 @@ use crate::params::{WORKGROUP, params_for};
 use crate::profile::{PassTiming, Profile};
 use crate::scene::Scene;
 use crate::schedule::{HEALTH_PASSES, Pass, step_passes};
-use crate::state::{Control, Health, Params, Particle, Rate, Soil, is_wall};
+use crate::state::{Control, Health, Params, Particle, Rate, SOIL, Soil, is_wall};
 use lanes::CellView;
 
 /// The scene's soil records, or one unused record for a scene without soil (the GPU binds a
@@ -30,6 +30,13 @@ pub fn soil_records(scene: &Scene) -> Vec<Soil> {
     } else {
         scene.soil.clone()
     }
+}
+
+/// Ids of the scene's particles whose phase `keep` takes.
+fn ids_where(scene: &Scene, keep: impl Fn(u32) -> bool) -> Vec<u32> {
+    (0..scene.particles.len() as u32)
+        .filter(|&i| keep(scene.particles[i as usize].phase))
+        .collect()
 }
 
 /// All state of the CPU backend, laid out as the GPU buffers are.
@@ -48,8 +55,9 @@ pub struct CpuBackend {
     pub cell_start: Vec<u32>,
     pub cell_cursor: Vec<u32>,
     pub sorted: Vec<u32>,
-    /// Ids of the wall particles (walls never change phase).
+    /// Ids of the wall particles and of the soil particles (phases never change).
     pub walls: Vec<u32>,
+    pub grains: Vec<u32>,
     /// Cell-ordered copy of the particles for the lane loops, rebuilt by each pass that reads it.
     pub view: CellView,
     pub rho_scratch: Vec<f32>,
@@ -83,9 +91,8 @@ impl CpuBackend {
             cell_start: vec![0; cells],
             cell_cursor: vec![0; cells],
             sorted: vec![0; n],
-            walls: (0..n as u32)
-                .filter(|&i| is_wall(scene.particles[i as usize].phase))
-                .collect(),
+            walls: ids_where(scene, is_wall),
+            grains: ids_where(scene, |phase| phase == SOIL),
             view: CellView::default(),
             rho_scratch: vec![0.0; n],
             dt_partials: vec![0.0; n.div_ceil(WORKGROUP as usize).max(1)],
@@ -191,6 +198,7 @@ impl CpuBackend {
                 p,
                 c,
                 &self.particles,
+                &self.grains,
                 &self.cell_count,
                 &self.cell_start,
                 &self.sorted,

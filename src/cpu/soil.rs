@@ -128,11 +128,13 @@ pub fn corrected_gradient(l: [f32; 4], b: [f32; 4]) -> [f32; 4] {
     ]
 }
 
-/// Stress update of every soil particle over the step's dt.
+/// Stress update over the step's dt of the soil particles `grains` (ids).
+#[allow(clippy::too_many_arguments)] // the shader's bindings, and the soil ids
 pub fn soil_stress(
     params: &Params,
     control: &Control,
     particles: &[Particle],
+    grains: &[u32],
     cell_count: &[u32],
     cell_start: &[u32],
     sorted: &[u32],
@@ -148,10 +150,10 @@ pub fn soil_stress(
     let inv_h = 1.0 / h;
     let norm_h = params.kernel_norm * inv_h;
     let read: &[Soil] = soil;
-    let updates: Vec<(usize, Soil)> = (0..particles.len())
-        .into_par_iter()
-        .filter(|&i| particles[i].phase == SOIL)
-        .map(|i| {
+    let updates: Vec<Soil> = grains
+        .par_iter()
+        .map(|&i| {
+            let i = i as usize;
             let pi = particles[i];
             let mut l = [0.0f32; 4];
             let mut b = [0.0f32; 4];
@@ -195,11 +197,11 @@ pub fn soil_stress(
             rec.art = artificial_stress(ret.stress, pi.rho, m.art_stress);
             let shear = [l[0] - l[3], l[1] + l[2]];
             rec.shear_rate = dot(shear, shear).sqrt();
-            (i, rec)
+            rec
         })
         .collect();
-    for (i, rec) in updates {
-        soil[i] = rec;
+    for (&i, rec) in grains.iter().zip(updates) {
+        soil[i as usize] = rec;
     }
 }
 
