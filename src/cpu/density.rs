@@ -3,7 +3,9 @@
 
 use rayon::prelude::*;
 
-use super::lanes::{CellView, Fields, GROUP, LANES, by_cell, for_cell_chunks, lane_sum, lanes};
+use super::lanes::{
+    CellView, Fields, GROUP, LANES, by_cell, for_cell_chunks, lane_sum, lanes, members,
+};
 use crate::kernel::{
     dot, eos_pressure, for_neighbours, hydrostatic_coef, hydrostatic_slope, kernel_grad_of,
     kernel_w, pow5,
@@ -31,13 +33,7 @@ pub fn continuity(
     view.gather(particles, sorted, Fields::Continuity);
     let view: &CellView = view;
     let group = |cell: [i32; 2], ids: &[usize], out: &mut [Option<f32>]| {
-        let (mut moving, mut at, mut n) = ([0usize; GROUP], [0usize; GROUP], 0);
-        for (m, &i) in ids.iter().enumerate() {
-            if !is_wall(particles[i].phase) {
-                (moving[n], at[n]) = (i, m);
-                n += 1;
-            }
-        }
+        let (moving, at, n) = members(ids, |i| !is_wall(particles[i].phase));
         let (p, v, cs, cc) = (params, view, cell_start, cell_count);
         let rates = match (n, params.kernel == KERNEL_WENDLAND_C2) {
             (0, _) => return,

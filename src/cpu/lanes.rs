@@ -227,6 +227,23 @@ pub fn by_cell<T: Send + Copy>(
     }
 }
 
+/// The particles of a [`by_cell`] group that `keep` takes, their places in the group, and
+/// how many there are.
+#[inline(always)]
+pub fn members(
+    ids: &[usize],
+    keep: impl Fn(usize) -> bool,
+) -> ([usize; GROUP], [usize; GROUP], usize) {
+    let (mut kept, mut at, mut n) = ([0usize; GROUP], [0usize; GROUP], 0);
+    for (m, &i) in ids.iter().enumerate() {
+        if keep(i) {
+            (kept[n], at[n]) = (i, m);
+            n += 1;
+        }
+    }
+    (kept, at, n)
+}
+
 /// Sum of the lanes, in lane order.
 #[inline(always)]
 pub fn lane_sum(v: Lanes) -> f32 {

@@ -2,7 +2,9 @@
 //! sum for water and air (in lanes, `lanes.rs`), the stress-tensor sum with artificial stress
 //! for soil.
 
-use super::lanes::{CellView, Fields, GROUP, LANES, by_cell, for_cell_chunks, lane_sum, lanes};
+use super::lanes::{
+    CellView, Fields, GROUP, LANES, by_cell, for_cell_chunks, lane_sum, lanes, members,
+};
 use crate::kernel::{dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w};
 use crate::state::{
     Control, KERNEL_WENDLAND_C2, Params, Particle, Rate, SOIL, Soil, WALL_FREE_SLIP, is_wall,
@@ -113,34 +115,24 @@ pub fn momentum(
         ]
     };
     let group = |cell: [i32; 2], ids: &[usize], out: &mut [Option<[f32; 2]>]| {
-        // Soil and walls one by one; the cell's fluid particles together.
-        let (mut fluid, mut at, mut n) = ([0usize; GROUP], [0usize; GROUP], 0);
+        // Soil one by one; the cell's fluid particles together; walls skipped.
         for (m, &i) in ids.iter().enumerate() {
-            let pi = particles[i];
-            if pi.phase == SOIL {
+            if particles[i].phase == SOIL {
                 let acc =
                     soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted);
-                let g = body_force(&pi);
+                let g = body_force(&particles[i]);
                 out[m] = Some([acc[0] + g[0], acc[1] + g[1]]);
-            } else if !is_wall(pi.phase) {
-                (fluid[n], at[n]) = (i, m);
-                n += 1;
             }
         }
+        let phase = |i: usize| particles[i].phase;
+        let (fluid, at, n) = members(ids, |i| phase(i) != SOIL && !is_wall(phase(i)));
+        let (p, v, cs, cc) = (params, view, cell_start, cell_count);
         let accs = match (n, params.kernel == KERNEL_WENDLAND_C2) {
             (0, _) => return,
-            (1, true) => fluid_accelerations::<1, true>(
-                params, cell, fluid, particles, view, cell_count, cell_start,
-            ),
-            (1, false) => fluid_accelerations::<1, false>(
-                params, cell, fluid, particles, view, cell_count, cell_start,
-            ),
-            (_, true) => fluid_accelerations::<2, true>(
-                params, cell, fluid, particles, view, cell_count, cell_start,
-            ),
-            (_, false) => fluid_accelerations::<2, false>(
-                params, cell, fluid, particles, view, cell_count, cell_start,
-            ),
+            (1, true) => fluid_accelerations::<1, true>(p, cell, fluid, particles, v, cc, cs),
+            (1, false) => fluid_accelerations::<1, false>(p, cell, fluid, particles, v, cc, cs),
+            (_, true) => fluid_accelerations::<2, true>(p, cell, fluid, particles, v, cc, cs),
+            (_, false) => fluid_accelerations::<2, false>(p, cell, fluid, particles, v, cc, cs),
         };
         for q in 0..n {
             let g = body_force(&particles[fluid[q]]);
