@@ -16,7 +16,7 @@ case = {
     "materials": {"water": {"kind": "water", "density": 1000.0, "viscosity_alpha": 0.05, "delta": 0.1}},
     "bodies": [{"material": "water", "rectangle": {"min": [0.0, 0.0], "max": [1.0, 2.0]}, "hydrostatic": True}],
     "walls": [{"tank": {"min": [0.0, 0.0], "max": [4.0, 4.0]}, "open_top": True, "slip": "no_slip"}],
-    "run": {"end_time": end, "cfl": 0.5, "output_interval": 0.01, "frame_interval": end},
+    "run": {"end_time": end, "cfl": 0.75, "output_interval": 0.01, "frame_interval": end},
     "observers": [{"name": "front", "kind": "front", "material": "water"}],
 }
 with open(out, "w") as f:
