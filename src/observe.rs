@@ -1,5 +1,5 @@
-//! Observers evaluated on a particle snapshot: front position, surface height, point probes,
-//! energies, speed.
+//! Observers evaluated on a snapshot: front position, surface height and profile, point probes,
+//! energies, speed, and the edge of a soil block that has not yielded.
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
 
@@ -8,10 +8,31 @@ use crate::kernel::{kernel_norm, kernel_w};
 use crate::params::params_for;
 use crate::physics::energy::soil_energy;
 use crate::records::RecordSet;
+use crate::snapshot::Snapshot;
 use crate::state::{Particle, SOIL, Soil, is_moving};
 
-/// Value of one observer on a snapshot of all particles (walls included).
-pub fn evaluate(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
+/// Values of one observer on a snapshot of all particles (walls included), one per column
+/// (see [`Observer::columns`]); appended to `out`.
+pub fn evaluate(obs: &Observer, scene: &Scene, state: &Snapshot, out: &mut Vec<f64>) {
+    let particles = &state.particles;
+    match obs {
+        Observer::SurfaceProfile { slot, stations, .. } => out.extend(
+            stations
+                .iter()
+                .map(|&x| surface_height(scene, particles, *slot, x)),
+        ),
+        Observer::BlockEdge {
+            slot, threshold, ..
+        } => out.push(match state.records::<Soil>() {
+            Some(soil) => block_edge(scene, particles, soil, *slot, *threshold),
+            None => f64::NAN,
+        }),
+        _ => out.push(value(obs, scene, particles)),
+    }
+}
+
+/// Value of a one-column observer.
+fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
     let moving = |slot: Option<u32>| {
         particles
             .iter()
@@ -35,16 +56,89 @@ pub fn evaluate(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
             moving(*slot).map(|p| speed2(p).sqrt()).fold(0.0, f64::max)
         }
         Observer::SurfaceHeight { slot, x, .. } => surface_height(scene, particles, *slot, *x),
+        Observer::SurfaceProfile { .. } | Observer::BlockEdge { .. } => {
+            unreachable!("several columns or records: evaluated by `evaluate`")
+        }
     }
 }
 
-/// Top (centre + dx / 2) of the material's highest particle within h of `x` (NaN where none).
+/// Top (centre + dx / 2) of the material's highest particle within dx of `x`, or 0 where none
+/// is (the floor, as a profile across a deposit's end reads).
 pub fn surface_height(scene: &Scene, particles: &[Particle], slot: u32, x: f64) -> f64 {
     particles
         .iter()
-        .filter(|p| p.phase == slot && (p.pos[0] as f64 - x).abs() <= scene.h)
+        .filter(|p| p.phase == slot && (p.pos[0] as f64 - x).abs() <= scene.dx)
         .map(|p| p.pos[1] as f64 + 0.5 * scene.dx)
+        .fold(0.0, f64::max)
+}
+
+/// Where a deposit's depth falls below `depth` for good, m: the largest x, on a dx / 2 grid
+/// from the first particle of the material, whose surface height is at least `depth`.
+pub fn toe(scene: &Scene, particles: &[Particle], slot: u32, depth: f64) -> f64 {
+    let xs = particles
+        .iter()
+        .filter(|p| p.phase == slot)
+        .map(|p| p.pos[0] as f64);
+    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+        (lo.min(x), hi.max(x))
+    });
+    if lo > hi {
+        return f64::NAN;
+    }
+    let step = 0.5 * scene.dx;
+    let n = ((hi - lo) / step).ceil() as usize;
+    (0..=n)
+        .map(|k| lo + k as f64 * step)
+        .filter(|&x| surface_height(scene, particles, slot, x) >= depth)
         .fold(f64::NAN, f64::max)
+}
+
+/// Angle in degrees from the floor of the edge of a soil block that has not yielded (plastic
+/// strain below `threshold`), standing at low x with its run-out towards +x: the block's largest
+/// x in bands dx high, fitted by a line over 10..90 % of the block's height (its top corner and
+/// its foot left out). 90 for a vertical edge, NaN where fewer than three bands hold the block.
+pub fn block_edge(
+    scene: &Scene,
+    particles: &[Particle],
+    soil: &[Soil],
+    slot: u32,
+    threshold: f64,
+) -> f64 {
+    let block: Vec<[f64; 2]> = particles
+        .iter()
+        .zip(soil)
+        .filter(|(p, s)| p.phase == slot && (s.plastic_strain as f64) < threshold)
+        .map(|(p, _)| [p.pos[0] as f64, p.pos[1] as f64])
+        .collect();
+    let bottom = block.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+    let top = block.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+    if block.is_empty() || top <= bottom {
+        return f64::NAN;
+    }
+    let bands = ((top - bottom) / scene.dx).floor() as usize + 1;
+    let mut edge = vec![f64::NEG_INFINITY; bands];
+    for p in &block {
+        let k = (((p[1] - bottom) / scene.dx).round() as usize).min(bands - 1);
+        edge[k] = edge[k].max(p[0]);
+    }
+    let rows: Vec<(f64, f64)> = (edge.iter().enumerate())
+        .map(|(k, &x)| (bottom + k as f64 * scene.dx, x))
+        .filter(|&(y, x)| {
+            x.is_finite()
+                && y >= bottom + 0.1 * (top - bottom)
+                && y <= bottom + 0.9 * (top - bottom)
+        })
+        .collect();
+    if rows.len() < 3 {
+        return f64::NAN;
+    }
+    // x = a + b y by least squares; the edge rises at atan(1 / -b) from the floor.
+    let n = rows.len() as f64;
+    let my = rows.iter().map(|r| r.0).sum::<f64>() / n;
+    let mx = rows.iter().map(|r| r.1).sum::<f64>() / n;
+    let syy: f64 = rows.iter().map(|r| (r.0 - my).powi(2)).sum();
+    let sxy: f64 = rows.iter().map(|r| (r.0 - my) * (r.1 - mx)).sum();
+    f64::atan2(1.0, -sxy / syy).to_degrees()
 }
 
 fn speed2(p: &Particle) -> f64 {

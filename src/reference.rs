@@ -119,6 +119,17 @@ pub const BUI_TOE: f64 = 0.395;
 /// The edge of the undisturbed block at the end: a line from (0.02, 0.10) to (0.18, 0.00).
 pub const BUI_BLOCK_EDGE: [(f64, f64); 2] = [(0.02, 0.10), (0.18, 0.0)];
 
+/// That edge's angle from the floor, degrees (32.0).
+pub fn bui_block_edge_angle() -> f64 {
+    let [(x0, y0), (x1, y1)] = BUI_BLOCK_EDGE;
+    ((y0 - y1) / (x1 - x0)).atan().to_degrees()
+}
+
+/// The stations of [`BUI_SURFACE`], m.
+pub fn bui_stations() -> Vec<f64> {
+    BUI_SURFACE.iter().map(|s| s.0).collect()
+}
+
 /// A surface compared with Bui et al.'s: (x, simulated - measured height) at each station, and
 /// their RMS and largest magnitude (m).
 #[derive(Clone, Debug, PartialEq)]

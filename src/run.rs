@@ -237,8 +237,10 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
     }
     let profile_source = opts.profile.then(|| sim.start_profile());
     let observers = sim.scene().observers.clone();
-    let names: Vec<&str> = observers.iter().map(|o| o.name()).collect();
+    let columns: Vec<String> = observers.iter().flat_map(|o| o.columns()).collect();
+    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
     let mut csv = ObservablesCsv::create(dir, &names)?;
+    let observe_records = observers.iter().any(|o| o.needs_records());
     let mut frames: Vec<(f64, String)> = Vec::new();
     let frames_dir = dir.join("frames");
     if opts.frames || field.is_some() {
@@ -259,8 +261,8 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         if !(frame || picture || (obs && !observers.is_empty())) {
             return if obs { csv.row(t, &[]) } else { Ok(()) };
         }
-        // Records only where a frame or picture shows them.
-        let state = if frame || picture {
+        // Records only where a frame, a picture or an observer reads them.
+        let state = if frame || picture || (obs && observe_records) {
             sim.snapshot()?
         } else {
             Snapshot {
@@ -277,10 +279,10 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             pictures += 1;
         }
         if obs {
-            let values: Vec<f64> = observers
-                .iter()
-                .map(|o| observe::evaluate(o, sim.scene(), &state.particles))
-                .collect();
+            let mut values = Vec::with_capacity(names.len());
+            for o in &observers {
+                observe::evaluate(o, sim.scene(), &state, &mut values);
+            }
             csv.row(t, &values)?;
         }
         if frame {

@@ -4,7 +4,8 @@
 
 mod common;
 
-use sph3::observe::{front, surface_height};
+use sph3::observe::{block_edge, front, surface_height, toe};
+use sph3::reference::{BUI_TOE, SurfaceError, bui_block_edge_angle, bui_stations, surface_error};
 use sph3::state::{Particle, SOIL, Soil};
 use sph3::{BackendChoice, Scene, Simulation};
 
@@ -102,7 +103,8 @@ fn surface_profile(ps: &[Particle], dx: f64, to: f64) -> Vec<(f64, f64)> {
 }
 
 /// The collapse fails along a plane at about 45 + phi / 2 from the toe, leaves the top-left of
-/// the column at full height, comes to rest within 1 s, and leaves an inclined slope.
+/// the column at full height, comes to rest within 1 s, leaves an inclined slope, and the edge of
+/// the block that did not yield ends within 5 degrees of Bui et al.'s measured 32.
 #[test]
 fn granular_collapse_fails_at_the_rankine_angle_and_comes_to_rest() {
     let scene = collapse_scene();
@@ -112,6 +114,23 @@ fn granular_collapse_fails_at_the_rankine_angle_and_comes_to_rest() {
         let states = run(&scene, backend, &[0.02, 1.0]);
         let (initial, early, last) = (&states[0].0, &states[1].0, &states[2].0);
         let angle = failure_angle(initial, early, dx);
+        let edge_deg = block_edge(&scene, last, &states[2].1, SOIL, 0.01);
+        let heights: Vec<f64> = (bui_stations().iter())
+            .map(|&x| surface_height(&scene, last, SOIL, x))
+            .collect();
+        let surface = surface_error(&heights);
+        eprintln!(
+            "{backend:?}: block edge {edge_deg:.1} deg (measured {:.1}), surface RMS {:.2} mm, \
+             max {:.2} mm, toe {:.3} m",
+            bui_block_edge_angle(),
+            1e3 * surface.rms,
+            1e3 * surface.max,
+            toe(&scene, last, SOIL, 0.005)
+        );
+        assert!(
+            (edge_deg - bui_block_edge_angle()).abs() <= 5.0,
+            "{backend:?}: block edge at {edge_deg:.1} deg"
+        );
         let back = surface_height(&scene, last, SOIL, 0.0);
         let runout = front(&scene, last, SOIL);
         let top_speed = last
@@ -165,16 +184,60 @@ fn granular_collapse_fails_at_the_rankine_angle_and_comes_to_rest() {
     }
 }
 
-/// VALIDATION.md section 3 as written: final run-out 0.30..0.34 m from the back wall. Fails:
-/// the run-out here is 0.44..0.53 m (see the README, "Soil"), so it stays ignored rather than
-/// loosened. `cargo test --release --test soil -- --ignored`.
+/// Bui et al.'s measured final surface and undisturbed block (VALIDATION.md section 3) at the
+/// case's dx = 2.5 mm on both backends: surface RMS <= 2 mm and max <= 4 mm at the table's
+/// stations, the 5 mm-deep toe within 0.02 m of 0.395 m, the block's edge within 5 degrees of
+/// 32. The edge holds (28.7 deg); the surface does not: RMS 3.4 mm, max 5.9 mm, 3..5 mm low over
+/// x = 0.04..0.20 and 5..6 mm high at 0.40..0.42, the toe at 0.49 m (docs/validation.md, "Soil").
+/// `cargo test --release --test soil -- --ignored` (about a minute a backend on 2 cores).
 #[test]
-#[ignore = "run-out 0.44..0.53 m against the withdrawn band 0.30..0.34 m"]
-fn granular_collapse_runout_within_the_experimental_band() {
+#[ignore = "surface RMS 3.4 mm, max 5.9 mm, toe 0.49 m against 2 mm, 4 mm, 0.395 +- 0.02 m"]
+fn granular_collapse_matches_the_measured_surface() {
     let scene = common::case_with("granular_collapse", |_| {});
-    let states = run(&scene, BackendChoice::Cpu, &[1.0]);
-    let runout = front(&scene, &states[1].0, SOIL);
-    assert!((0.30..=0.34).contains(&runout), "run-out {runout:.3} m");
+    for backend in common::backends() {
+        let s = deposit(&scene, backend);
+        eprintln!("{backend:?}: {s:?}");
+        let e = &s.surface;
+        assert!(
+            e.rms <= 0.002 && e.max <= 0.004,
+            "{backend:?}: surface RMS {:.2} mm, max {:.2} mm",
+            1e3 * e.rms,
+            1e3 * e.max
+        );
+        assert!(
+            (s.toe - BUI_TOE).abs() <= 0.02,
+            "{backend:?}: toe at {:.3} m",
+            s.toe
+        );
+        assert!(
+            (s.edge - bui_block_edge_angle()).abs() <= 5.0,
+            "{backend:?}: block edge at {:.1} deg",
+            s.edge
+        );
+    }
+}
+
+/// The final deposit against Bui et al.'s: surface error at the stations, the 5 mm-deep toe and
+/// the undisturbed block's edge (plastic strain below 0.01).
+#[derive(Debug)]
+#[allow(dead_code)] // printed
+struct Deposit {
+    surface: SurfaceError,
+    toe: f64,
+    edge: f64,
+}
+
+fn deposit(scene: &Scene, backend: BackendChoice) -> Deposit {
+    let states = run(scene, backend, &[1.0]);
+    let (ps, soil) = &states[1];
+    let heights: Vec<f64> = (bui_stations().iter())
+        .map(|&x| surface_height(scene, ps, SOIL, x))
+        .collect();
+    Deposit {
+        surface: surface_error(&heights),
+        toe: toe(scene, ps, SOIL, 0.005),
+        edge: block_edge(scene, ps, soil, SOIL, 0.01),
+    }
 }
 
 // ------------------------------------------------------------------ soil at rest

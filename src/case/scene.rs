@@ -130,10 +130,20 @@ pub enum Observer {
         slot: u32,
         x: f64,
     },
+    SurfaceProfile {
+        name: String,
+        slot: u32,
+        stations: Vec<f64>,
+    },
+    BlockEdge {
+        name: String,
+        slot: u32,
+        threshold: f64,
+    },
 }
 
 impl Observer {
-    /// Column name in observables.csv.
+    /// The observer's name (its column, or the stem of its columns, in observables.csv).
     pub fn name(&self) -> &str {
         match self {
             Observer::Front { name, .. }
@@ -141,8 +151,25 @@ impl Observer {
             | Observer::KineticEnergy { name, .. }
             | Observer::PotentialEnergy { name, .. }
             | Observer::MaxSpeed { name, .. }
-            | Observer::SurfaceHeight { name, .. } => name,
+            | Observer::SurfaceHeight { name, .. }
+            | Observer::SurfaceProfile { name, .. }
+            | Observer::BlockEdge { name, .. } => name,
         }
+    }
+
+    /// Its columns in observables.csv: the name, or `<name>@<x>` per station of a profile.
+    pub fn columns(&self) -> Vec<String> {
+        match self {
+            Observer::SurfaceProfile { name, stations, .. } => {
+                stations.iter().map(|x| format!("{name}@{x}")).collect()
+            }
+            _ => vec![self.name().to_string()],
+        }
+    }
+
+    /// Whether it reads the per-phase records (plastic strain) besides the particles.
+    pub fn needs_records(&self) -> bool {
+        matches!(self, Observer::BlockEdge { .. })
     }
 }
 

@@ -224,8 +224,14 @@ pub enum ObserverKind {
     /// Largest particle speed.
     MaxSpeed,
     /// Height of a material's surface at `x`: the top (centre + dx / 2) of its highest particle
-    /// within h of `x`.
+    /// within dx of `x` (0 where none is).
     SurfaceHeight,
+    /// Surface heights at each of `stations`, one column `<name>@<x>` each.
+    SurfaceProfile,
+    /// Angle (degrees from the floor) of the edge of a soil block that has not yielded: the
+    /// particles whose plastic strain stays below `threshold`, their largest x in bands of
+    /// height, fitted by a line.
+    BlockEdge,
 }
 
 /// An observer as written in the case.
@@ -240,4 +246,8 @@ pub struct ObserverSpec {
     pub origin: Option<f64>,
     /// Abscissa of a `surface_height` observer, m.
     pub x: Option<f64>,
+    /// Abscissae of a `surface_profile` observer, m.
+    pub stations: Option<Vec<f64>>,
+    /// Plastic strain below which a `block_edge` observer counts a particle as undisturbed.
+    pub threshold: Option<f64>,
 }

@@ -86,6 +86,19 @@ fn shape_region(
     }
 }
 
+fn observer_kind_name(kind: ObserverKind) -> &'static str {
+    match kind {
+        ObserverKind::Front => "front",
+        ObserverKind::Probe => "probe",
+        ObserverKind::KineticEnergy => "kinetic_energy",
+        ObserverKind::PotentialEnergy => "potential_energy",
+        ObserverKind::MaxSpeed => "max_speed",
+        ObserverKind::SurfaceHeight => "surface_height",
+        ObserverKind::SurfaceProfile => "surface_profile",
+        ObserverKind::BlockEdge => "block_edge",
+    }
+}
+
 fn kind_name(kind: MaterialKind) -> &'static str {
     match kind {
         MaterialKind::Water => "water",
@@ -585,12 +598,89 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                     x,
                 }
             }
+            ObserverKind::SurfaceProfile => {
+                let stations = spec.stations.clone().unwrap_or_default();
+                if stations.is_empty() {
+                    return fail(
+                        format!("{field}.stations"),
+                        "missing: a surface_profile observer needs a list of abscissae",
+                    );
+                }
+                for (k, &x) in stations.iter().enumerate() {
+                    if !x.is_finite() {
+                        return fail(format!("{field}.stations[{k}]"), format!("got {x}"));
+                    }
+                    check_inside(
+                        &format!("{field}.stations[{k}]"),
+                        [x, case.domain.min[1]],
+                        [x, case.domain.min[1]],
+                        &case.domain,
+                    )?;
+                }
+                Observer::SurfaceProfile {
+                    name: named("surface_profile")?,
+                    slot: material_slot(true)?.expect("required"),
+                    stations,
+                }
+            }
+            ObserverKind::BlockEdge => {
+                let slot = material_slot(true)?.expect("required");
+                if slot != state::SOIL {
+                    return fail(
+                        format!("{field}.material"),
+                        format!(
+                            "a block_edge observer reads plastic strain: `{}` is not a soil",
+                            spec.material.as_deref().unwrap_or_default()
+                        ),
+                    );
+                }
+                let threshold = spec.threshold.unwrap_or(0.01);
+                if !(threshold.is_finite() && threshold > 0.0) {
+                    return fail(
+                        format!("{field}.threshold"),
+                        format!("must be a positive plastic strain, got {threshold}"),
+                    );
+                }
+                Observer::BlockEdge {
+                    name: named("block_edge")?,
+                    slot,
+                    threshold,
+                }
+            }
         };
-        if obs.name() == "t" || !names.insert(obs.name().to_string()) {
+        let misplaced = [
+            (
+                "x",
+                spec.x.is_some(),
+                matches!(spec.kind, ObserverKind::SurfaceHeight),
+            ),
+            (
+                "stations",
+                spec.stations.is_some(),
+                matches!(spec.kind, ObserverKind::SurfaceProfile),
+            ),
+            (
+                "threshold",
+                spec.threshold.is_some(),
+                matches!(spec.kind, ObserverKind::BlockEdge),
+            ),
+        ];
+        if let Some((key, ..)) = misplaced.iter().find(|m| m.1 && !m.2) {
             return fail(
-                format!("{field}.name"),
-                format!("`{}` is already a column of observables.csv", obs.name()),
+                format!("{field}.{key}"),
+                format!(
+                    "a {} observer takes no {key}",
+                    observer_kind_name(spec.kind)
+                ),
             );
+        }
+        for column in obs.columns() {
+            if column == "t" || !names.insert(column.clone()) {
+                return fail(
+                    format!("{field}.name"),
+                    format!("`{column}` is already a column of observables.csv"),
+                );
+            }
         }
         observers.push(obs);
     }
