@@ -1,38 +1,58 @@
-//! Run time against error: the dam break (RMS of Z = x_front / a against Martin & Moyce for
-//! T <= 3, and against this solver's finest run), the hydrostatic tank (bulk pressure RMS
-//! error at t sqrt(g/H) = 10, as a fraction of rho0 g H) and the granular collapse (final
-//! run-out at t = 1 s against the experimental band's centre, 0.32 m, and against the finest
-//! run, as fractions of 0.32 m), over a resolution sweep (a factor 4 from end to end) and a CFL
-//! sweep, on both backends. Writes `docs/accuracy.csv` and one
-//! log-log plot of error against wall time per case, `docs/accuracy_<case>.svg`.
+//! Run time against the experiments' error: the dam break (aligned RMS of Z = x_front / a
+//! against Martin & Moyce on their own clock, relative, and against this solver's finest run),
+//! the hydrostatic tank (bulk pressure RMS error at t sqrt(g/H) = 10, as a fraction of
+//! rho0 g H) and the granular collapse (RMS of the final surface at t = 1 s against Bui et al.'s
+//! measured one at its 23 stations, m, and against the finest run), over a resolution sweep at
+//! the case's CFL factor (a factor 4 from end to end, 8 for the granular collapse on the CPU)
+//! and a CFL sweep at the middle resolution, on both backends. Writes `docs/accuracy.csv` and
+//! one log-log plot of error against wall time per case, `docs/accuracy_<case>.svg`.
 //!
 //! `cargo bench --bench accuracy` (add `-- --cpu-only` to rerun the CPU rows only, `--
 //! --plot-only` to redraw the plots from the CSV, `-- --only CASE` to rerun one case; rows not
-//! rerun stay as the CSV has them).
+//! rerun stay as the CSV has them). On a software GPU the granular collapse stops at
+//! H0/dx = 40 (the finer run alone would take over half an hour there).
 
 mod common;
 
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use common::{A, G, H, H0, RUNOUT, case, tank_bulk_error};
-use sph3::observe::front;
+use common::{A, G, H, H0, case, tank_bulk_error};
+use sph3::observe::{front, surface_height};
 use sph3::output::plot::{Series, loglog_slope, loglog_svg};
+use sph3::reference::{MARTIN_MOYCE, aligned_front, bui_stations, surface_error};
 use sph3::state::SOIL;
 use sph3::{BackendChoice, Scene, Simulation};
 
-/// Martin & Moyce points with T <= 3, both series: (T, Z).
-const MM: [(f64, f64); 9] = [
-    (0.832, 1.217),
-    (1.219, 1.474),
-    (1.997, 2.292),
-    (2.547, 2.995),
-    (0.849, 1.245),
-    (1.212, 1.443),
-    (1.602, 1.884),
-    (2.283, 2.689),
-    (2.950, 3.728),
-];
+/// A case's sweep: resolutions at the case's own CFL factor, and other factors at the middle
+/// resolution.
+struct Plan {
+    resolutions: &'static [f64],
+    cfl: f64,
+    cfls: &'static [f64],
+}
+
+/// Resolutions a factor sqrt(2) apart, 4x from end to end (8x for the granular collapse: dx = 5,
+/// 2.5 and 1.25 mm among them); the CFL factor each case file sets.
+fn plan(case: &str) -> Plan {
+    match case {
+        "dam_break" => Plan {
+            resolutions: &[12.5, 17.7, 25.0, 35.4, 50.0],
+            cfl: 0.75,
+            cfls: &[0.2, 0.4, 1.0, 1.25],
+        },
+        "hydrostatic" => Plan {
+            resolutions: &[10.0, 14.1, 20.0, 28.3, 40.0],
+            cfl: 0.2,
+            cfls: &[0.1, 0.4],
+        },
+        _ => Plan {
+            resolutions: &[14.1, 20.0, 28.3, 40.0, 56.6, 80.0],
+            cfl: 0.2,
+            cfls: &[0.1, 0.4],
+        },
+    }
+}
 
 struct Row {
     case: &'static str,
@@ -106,29 +126,25 @@ fn dam_break(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
         v["domain"] = serde_json::json!({"min": [-4.0 * dx, -4.0 * dx], "max": [5.0 * A + 4.0 * dx, 6.0 * A + 4.0 * dx]});
     });
     let mut sim = start(&scene, backend)?;
+    // Fronts every 0.05 in T up to T = 3.4: past the table's end (3.33) on the aligned clock,
+    // whose shift is positive here.
     let t_scale = (A / (2.0 * G)).sqrt();
-    let every = 0.05 * t_scale;
     let mut samples = vec![(0.0, front(&scene, &sim.particles().unwrap(), 0) / A)];
     let clock = Instant::now();
-    for k in 1..=62 {
-        sim.advance_to(k as f64 * every).unwrap();
+    for k in 1..=68 {
         let t = k as f64 * 0.05;
+        sim.advance_to(t * t_scale).unwrap();
         samples.push((t, front(&scene, &sim.particles().unwrap(), 0) / A));
     }
     let wall_s = clock.elapsed().as_secs_f64();
-    let at = |t: f64| {
-        let k = samples.iter().position(|s| s.0 >= t).unwrap();
-        let ((t0, z0), (t1, z1)) = (samples[k - 1], samples[k]);
-        z0 + (z1 - z0) * (t - t0) / (t1 - t0)
-    };
-    let fronts: Vec<f64> = MM.iter().map(|r| at(r.0)).collect();
-    let error = (fronts
-        .iter()
-        .zip(&MM)
-        .map(|(z, r)| (z - r.1).powi(2))
-        .sum::<f64>()
-        / MM.len() as f64)
-        .sqrt();
+    let aligned = aligned_front(&samples)?;
+    // Z on the aligned clock at the table's times, for the error against the finest run.
+    let fronts: Vec<f64> = (aligned.errors.iter())
+        .map(|&(t, e)| {
+            let z = MARTIN_MOYCE.iter().find(|r| r.0 == t).unwrap().1;
+            z * (1.0 + e)
+        })
+        .collect();
     Some(Row::measured(
         "dam_break",
         &mut sim,
@@ -136,7 +152,7 @@ fn dam_break(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
         resolution,
         cfl,
         wall_s,
-        error,
+        aligned.rms,
         fronts,
     ))
 }
@@ -174,11 +190,17 @@ fn granular(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
         v["domain"]["max"][0] = serde_json::json!(0.7 + 4.0 * dx);
     });
     let mut sim = start(&scene, backend)?;
+    if sim.software_gpu() && resolution > 40.0 {
+        eprintln!("skipping granular_collapse at H0/dx = {resolution} on a software GPU");
+        return None;
+    }
     let clock = Instant::now();
     sim.advance_to(1.0).unwrap();
     let ps = sim.particles().unwrap();
     let wall_s = clock.elapsed().as_secs_f64();
-    let runout = front(&scene, &ps, SOIL);
+    let heights: Vec<f64> = (bui_stations().iter())
+        .map(|&x| surface_height(&scene, &ps, SOIL, x))
+        .collect();
     Some(Row::measured(
         "granular_collapse",
         &mut sim,
@@ -186,26 +208,24 @@ fn granular(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
         resolution,
         cfl,
         wall_s,
-        (runout - RUNOUT).abs() / RUNOUT,
-        vec![runout / RUNOUT],
+        surface_error(&heights).rms,
+        heights,
     ))
 }
 
-/// Runs a resolution sweep at CFL 0.2 and a CFL sweep at the middle resolution.
+/// Runs a resolution sweep at the case's CFL factor and a CFL sweep at the middle resolution.
 fn sweep(
     rows: &mut Vec<Row>,
     backend: BackendChoice,
-    resolutions: &[f64],
+    plan: Plan,
     run: fn(f64, f64, BackendChoice) -> Option<Row>,
 ) {
-    let mid = resolutions[resolutions.len() / 2];
-    let plan = resolutions
-        .iter()
-        .map(|&r| (r, 0.2))
-        .chain([(mid, 0.1), (mid, 0.4)]);
-    for (res, cfl) in plan {
+    let mid = plan.resolutions[plan.resolutions.len() / 2];
+    let runs = (plan.resolutions.iter().map(|&r| (r, plan.cfl)))
+        .chain(plan.cfls.iter().map(|&c| (mid, c)));
+    for (res, cfl) in runs {
         let Some(row) = run(res, cfl, backend) else {
-            return;
+            continue;
         };
         eprintln!(
             "{:<12} {:<4} res {:>5.1} cfl {:.2}: {:>6} particles {:>6} steps {:>8.2} s  error {:.4}",
@@ -268,10 +288,6 @@ fn main() {
     if !args.iter().any(|a| a == "--cpu-only") {
         backends.push(BackendChoice::Gpu);
     }
-    // Resolutions a factor sqrt(2) apart, 4x from end to end.
-    let dam_res = [12.5, 17.7, 25.0, 35.4, 50.0];
-    let tank_res = [10.0, 14.1, 20.0, 28.3, 40.0];
-    let soil_res = [10.0, 14.1, 20.0, 28.3, 40.0];
     let only = args
         .iter()
         .position(|a| a == "--only")
@@ -293,17 +309,18 @@ fn main() {
     };
     for &b in &backends {
         if only.is_none_or(|c| c == "dam_break") {
-            sweep(&mut rows, b, &dam_res, dam_break);
+            sweep(&mut rows, b, plan("dam_break"), dam_break);
         }
         if only.is_none_or(|c| c == "hydrostatic") {
-            sweep(&mut rows, b, &tank_res, tank);
+            sweep(&mut rows, b, plan("hydrostatic"), tank);
         }
         if only.is_none_or(|c| c == "granular_collapse") {
-            sweep(&mut rows, b, &soil_res, granular);
+            sweep(&mut rows, b, plan("granular_collapse"), granular);
         }
     }
-    // Dam break and granular collapse against the finest CFL-0.2 run of the same backend
-    // (self-convergence).
+    // Dam break and granular collapse against the finest run of the same backend at the case's
+    // CFL factor (self-convergence): relative RMS of Z for the dam break, RMS of the surface
+    // height (m) for the collapse.
     for (case, backend) in [
         ("dam_break", "cpu"),
         ("dam_break", "gpu"),
@@ -312,9 +329,10 @@ fn main() {
     ] {
         let finest = rows
             .iter()
-            .filter(|r| r.case == case && r.backend == backend && r.cfl == 0.2)
+            .filter(|r| r.case == case && r.backend == backend && r.cfl == plan(case).cfl)
             .max_by(|a, b| a.resolution.total_cmp(&b.resolution))
             .map(|r| r.fronts.clone());
+        let relative = case == "dam_break";
         let Some(finest) = finest.filter(|f| !f.is_empty()) else {
             continue;
         };
@@ -326,7 +344,7 @@ fn main() {
                 .fronts
                 .iter()
                 .zip(&finest)
-                .map(|(a, b)| (a - b).powi(2))
+                .map(|(a, b)| ((a - b) / if relative { *b } else { 1.0 }).powi(2))
                 .sum::<f64>()
                 / finest.len() as f64;
             r.error_vs_finest = Some(e.sqrt());
@@ -370,11 +388,11 @@ fn main() {
 
 /// Convergence orders on stdout and one SVG per case.
 fn plot(rows: &[Row], docs: &str) {
-    println!("\nconvergence (CFL 0.2, least-squares slope of log error against log dx):");
+    println!("\nconvergence (each case's CFL, least-squares slope of log error against log dx):");
     for (case, y_label) in [
         (
             "dam_break",
-            "RMS of Z - Z(Martin & Moyce), T <= 3 (or Z - Z(finest))",
+            "aligned RMS of (Z - Z(Martin & Moyce)) / Z, T = 1.43..3.33 (or against finest)",
         ),
         (
             "hydrostatic",
@@ -382,7 +400,7 @@ fn plot(rows: &[Row], docs: &str) {
         ),
         (
             "granular_collapse",
-            "|run-out - 0.32 m| / 0.32 m at t = 1 s (or against the finest run)",
+            "surface RMS against Bui et al. (m) at t = 1 s (or against the finest run)",
         ),
     ] {
         let mut series = Vec::new();
@@ -392,7 +410,8 @@ fn plot(rows: &[Row], docs: &str) {
                     .filter(|r| r.case == case && r.backend == backend && r.cfl == cfl)
                     .collect()
             };
-            let res = of(0.2);
+            let res = of(plan(case).cfl);
+            let mid = plan(case).resolutions[plan(case).resolutions.len() / 2];
             if res.is_empty() {
                 continue;
             }
@@ -427,11 +446,11 @@ fn plot(rows: &[Row], docs: &str) {
             let mut cfl: Vec<&Row> = rows
                 .iter()
                 .filter(|r| r.case == case && r.backend == backend)
-                .filter(|r| r.resolution == res[res.len() / 2].resolution)
+                .filter(|r| r.resolution == mid)
                 .collect();
             cfl.sort_by(|a, b| a.cfl.total_cmp(&b.cfl));
             series.push(Series {
-                label: format!("{backend}, CFL 0.1-0.4"),
+                label: format!("{backend}, CFL sweep"),
                 points: cfl.iter().map(|r| (r.wall_s, r.error)).collect(),
             });
         }

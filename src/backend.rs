@@ -24,6 +24,10 @@ pub trait Backend {
     fn kind(&self) -> &'static str;
     /// Name of the device that runs the kernels.
     fn adapter(&self) -> String;
+    /// Whether that device is a software GPU (a rasteriser on the CPU such as lavapipe).
+    fn software(&self) -> bool {
+        false
+    }
     /// Advances simulated time by `duration` seconds, stepping under the CFL limit and landing
     /// exactly on the end of the interval; calls `report` every `REPORT_EVERY` seconds of wall
     /// time while it runs.

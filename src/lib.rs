@@ -142,6 +142,12 @@ impl Simulation {
         self.backend.adapter()
     }
 
+    /// Whether the kernels run on a software GPU (lavapipe and the like), where large runs take
+    /// CPU time at GPU-path cost.
+    pub fn software_gpu(&self) -> bool {
+        self.backend.software()
+    }
+
     /// Advances simulated time to `t` (no-op when already there).
     pub fn advance_to(&mut self, t: f64) -> Result<()> {
         self.advance_to_with(t, &mut |_, _| {})

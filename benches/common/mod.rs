@@ -13,8 +13,6 @@ pub const H: f64 = 0.1;
 pub const G: f64 = 9.81;
 /// Height of the frictional column of the granular collapse (Bui et al. 2008), m.
 pub const H0: f64 = 0.1;
-/// Centre of the experimental run-out band 0.30..0.34 m (VALIDATION.md section 3).
-pub const RUNOUT: f64 = 0.32;
 
 /// Loads `cases/<name>.json`, applies `edit` to the JSON, and validates it.
 pub fn case(name: &str, edit: impl FnOnce(&mut serde_json::Value)) -> Scene {

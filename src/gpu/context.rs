@@ -106,6 +106,11 @@ impl GpuContext {
         format!("{} ({:?})", self.info.name, self.info.backend)
     }
 
+    /// True on a software rasteriser running on the CPU.
+    pub fn is_software(&self) -> bool {
+        self.info.device_type == wgpu::DeviceType::Cpu
+    }
+
     /// Fails with the first error wgpu reported since the last check.
     pub fn check(&self) -> Result<()> {
         match self.errors.lock().unwrap().take() {

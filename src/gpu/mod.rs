@@ -244,6 +244,10 @@ impl Backend for GpuBackend {
         self.ctx.adapter_name()
     }
 
+    fn software(&self) -> bool {
+        self.ctx.is_software()
+    }
+
     fn advance(&mut self, duration: f64, report: Report) -> Result<()> {
         let start = Control {
             elapsed: 0.0,

@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# The checks a machine with a real GPU runs, in under 8 minutes: the GPU-against-CPU kernel
+# tests, then the throughput of the dam break at 10^5, 10^6 and 10^7 moving particles and of the
+# granular collapse at 10^6 (particle-steps per second, device bytes per particle, each pass's
+# share from the profile), with the adapter named. On a software GPU (lavapipe) it runs the
+# small sizes only (10^4 and 4x10^4; soil 10^4). The CPU path is timed beside the GPU at
+# 10^5 and 10^6.
+#
+#   benches/device.sh                build here, then run (a machine with cargo and a GPU)
+#   benches/device.sh --pack DIR     build here and put the binaries, and the Vulkan loader's
+#                                    packages where apt can fetch them, in DIR
+#   benches/device.sh --from DIR     run what --pack put in DIR (a GPU machine without a Rust
+#                                    toolchain or network: carry DIR there with the checkout)
+#
+# The report goes to stdout and to $OUT/device.md when OUT is set (else target/device.md).
+set -euo pipefail
+
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+mode="${1:-}"
+dir="${2:-}"
+
+# Builds the kernel tests, the throughput bench and the CLI; prints their executables.
+build() {
+    # The executable of target $1 among cargo's JSON messages (the CLI is built beside it).
+    exe() { grep "\"name\":\"$1\"" | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -1; }
+    cargo build --release -q
+    echo "kernels=$(cargo test --release -q --test kernels --no-run --message-format=json | exe kernels)"
+    echo "throughput=$(cargo bench -q --bench throughput --no-run --message-format=json | exe throughput)"
+}
+
+case "$mode" in
+--pack)
+    [ -n "$dir" ] || { echo "usage: $0 --pack DIR" >&2; exit 2; }
+    mkdir -p "$dir"
+    eval "$(build)"
+    cp "$kernels" "$dir/kernels"
+    cp "$throughput" "$dir/throughput"
+    # The binaries read cases/ through the path they were built in.
+    echo "$root" >"$dir/built_in"
+    if command -v apt-get >/dev/null; then
+        mkdir -p "$dir/gl"
+        (cd "$dir/gl" && apt-get download -q libvulkan1 >/dev/null 2>&1) ||
+            echo "note: could not download libvulkan1; the GPU machine must have a Vulkan loader" >&2
+    fi
+    du -sh "$dir"
+    exit 0
+    ;;
+--from)
+    [ -n "$dir" ] || { echo "usage: $0 --from DIR" >&2; exit 2; }
+    kernels="$dir/kernels"
+    throughput="$dir/throughput"
+    built_in="$(cat "$dir/built_in")"
+    if [ "$built_in" != "$root" ] && [ ! -e "$built_in/cases" ]; then
+        mkdir -p "$(dirname "$built_in")"
+        ln -sfn "$root" "$built_in"
+    fi
+    if ! ldconfig -p | grep -q 'libvulkan.so.1 '; then
+        for f in "$dir"/gl/*.deb; do dpkg -x "$f" /; done
+        ldconfig
+    fi
+    nvidia_icd=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+    if [ -f "$nvidia_icd" ] && [ -z "${VK_DRIVER_FILES:-}" ]; then
+        export VK_DRIVER_FILES="$nvidia_icd"
+    fi
+    ;;
+"")
+    eval "$(build)"
+    ;;
+*)
+    echo "usage: $0 [--pack DIR | --from DIR]" >&2
+    exit 2
+    ;;
+esac
+
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+report="${OUT:-$root/target}/device.md"
+mkdir -p "$(dirname "$report")"
+start=$(date +%s)
+{
+    echo "# sph3 on $(hostname), $(date -u +%Y-%m-%dT%H:%MZ)"
+    command -v nvidia-smi >/dev/null && nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
+    echo
+    echo "## GPU against CPU, every kernel (SPH_REQUIRE_GPU=1)"
+    echo '```'
+    SPH_REQUIRE_GPU=1 "$kernels" 2>&1 | grep -E '^test |test result' || true
+    echo '```'
+    echo
+    echo "## Throughput"
+    "$throughput" --profile --software-cap 40000 --gpu-only 10000000
+    "$throughput" --profile --software-cap 40000 100000 1000000 10000 40000
+    "$throughput" --soil --profile --software-cap 10000 1000000 10000
+    echo
+    echo "wall time of this script: $(($(date +%s) - start)) s"
+} 2>&1 | tee "$report"
