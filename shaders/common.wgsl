@@ -55,8 +55,8 @@ struct MaterialParams {
     inv_w_dx: f32,
     damping: f32,
     viscosity: f32,
-    _pad0: f32,
-    _pad1: f32,
+    drag: f32,
+    buoyancy: f32,
 }
 
 // Soil stress state (tension positive, Pa); on walls the stress and no-slip velocity

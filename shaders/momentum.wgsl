@@ -1,7 +1,7 @@
 // Momentum (the paper's Eq. 6): `momentum` for water and air with sigma = -p I, Monaghan's
 // artificial viscosity between fluid particles and the laminar (Morris) viscosity of the
 // material, `soil_momentum` for soil with its full stress tensor plus the artificial stress,
-// each over its own particles. Walls contribute their extrapolated pressure or stress; no-slip
+// each over its own particles; a saturated soil adds its buoyancy. Walls contribute their extrapolated pressure or stress; no-slip
 // walls carry the fluid's laminar viscosity, free-slip walls no viscous share. Mass-proportional
 // damping where a material asks.
 
@@ -80,6 +80,37 @@ fn body_force(pi: Particle) -> vec2<f32> {
     return params.gravity - params.materials[pi.phase].damping * pi.vel;
 }
 
+// A saturated soil's buoyancy, -(rho_w / rho_s) g where water covers it: the cover is the water's
+// volume around the particle over the soil's (both kernel sums fall short alike at walls and
+// edges), at most 1.
+fn soil_buoyancy(pi: Particle) -> vec2<f32> {
+    let sup = support();
+    var water = 0.0;
+    var own = 0.0;
+    let c = cell_coords(pi.pos);
+    for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
+        let range = neighbour_row(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let pj = particles[sorted[k]];
+            if (pj.phase != WATER && pj.phase != SOIL) {
+                continue;
+            }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= sup.support2) {
+                continue;
+            }
+            let vol_w = pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
+            if (pj.phase == WATER) {
+                water += vol_w;
+            } else {
+                own += vol_w;
+            }
+        }
+    }
+    return -params.materials[SOIL].buoyancy * min(water / own, 1.0) * params.gravity;
+}
+
 @compute @workgroup_size(WG)
 fn soil_momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = dispatch_index(gid, nwg);
@@ -90,7 +121,11 @@ fn soil_momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wor
     if (!is_moving(pi.phase)) {
         return;
     }
-    rates[i].acc = soil_acceleration(i, pi) + body_force(pi);
+    var acc = soil_acceleration(i, pi) + body_force(pi);
+    if (params.materials[SOIL].buoyancy > 0.0) {
+        acc += soil_buoyancy(pi);
+    }
+    rates[i].acc = acc;
 }
 
 @compute @workgroup_size(WG)

@@ -23,6 +23,8 @@ pub enum Count {
     Partials,
     /// One per particle in a scene with the record set's phase, else a single unused record.
     Records(RecordKind),
+    /// One per particle in a scene whose soil and water exchange drag, else a single one.
+    Coupled,
 }
 
 /// How a kernel file declares a binding.
@@ -41,6 +43,8 @@ pub struct Sizes {
     pub partials: usize,
     /// The record sets the scene carries.
     pub records: Vec<RecordKind>,
+    /// Whether its soil and water exchange drag (`Scene::drag`).
+    pub coupled: bool,
 }
 
 impl Sizes {
@@ -53,6 +57,8 @@ impl Sizes {
             Count::Partials => self.partials,
             Count::Records(kind) if self.records.contains(&kind) => self.particles,
             Count::Records(_) => 1,
+            Count::Coupled if self.coupled => self.particles,
+            Count::Coupled => 1,
         }
         .max(1)
     }
@@ -160,6 +166,10 @@ buffers! {
         DtPartials dt_partials: [f32] = Count::Partials;
         /// Per-workgroup health of `health_partial`.
         HealthPartials health_partials: [Health] = Count::Partials;
+        /// beta = sum_j kappa_ij / m_i, each soil and water particle's drag rate (1/s).
+        DragRate drag_rate: [f32] = Count::Coupled;
+        /// The velocity each soil and water particle takes from the drag in a step.
+        DragDv drag_dv: [[f32; 2]] = Count::Coupled;
     }
 }
 

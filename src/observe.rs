@@ -41,8 +41,11 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
     match obs {
         Observer::Front { slot, origin, .. } => front(scene, particles, *slot) - origin,
         Observer::Probe {
-            quantity, point, ..
-        } => probe(scene, particles, *quantity, *point),
+            quantity,
+            point,
+            slot,
+            ..
+        } => probe(scene, particles, *slot, *quantity, *point),
         Observer::KineticEnergy { slot, .. } => {
             moving(*slot).map(|p| 0.5 * p.mass as f64 * speed2(p)).sum()
         }
@@ -188,14 +191,22 @@ pub fn front(scene: &Scene, particles: &[Particle], slot: u32) -> f64 {
     f64::NAN
 }
 
-/// Shepard-interpolated quantity of the moving particles at a point (NaN where none is near).
-pub fn probe(scene: &Scene, particles: &[Particle], q: Quantity, point: [f64; 2]) -> f64 {
+/// Shepard-interpolated quantity of the moving particles (of material `slot`, if given) at a
+/// point (NaN where none is near).
+pub fn probe(
+    scene: &Scene,
+    particles: &[Particle],
+    slot: Option<u32>,
+    q: Quantity,
+    point: [f64; 2],
+) -> f64 {
     let h = scene.h as f32;
     let kind = scene.kernel.id();
     let norm = kernel_norm(h, kind);
     let mut sum = 0.0f64;
     let mut weight = 0.0f64;
-    for p in particles.iter().filter(|p| is_moving(p.phase)) {
+    let chosen = |p: &&Particle| is_moving(p.phase) && slot.is_none_or(|s| p.phase == s);
+    for p in particles.iter().filter(chosen) {
         let d = [p.pos[0] - point[0] as f32, p.pos[1] - point[1] as f32];
         let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
         if r >= 2.0 * h {

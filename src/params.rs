@@ -3,7 +3,7 @@
 use crate::buffers::Sizes;
 use crate::case::Scene;
 use crate::kernel::{CELL_REACH, kernel_norm, kernel_w};
-use crate::state::{MaterialParams, Params, WORKGROUP};
+use crate::state::{MaterialParams, Params, WATER, WORKGROUP};
 
 /// Grid cells and parameters for a scene: cells of 2h / `CELL_REACH` over the domain.
 pub fn params_for(scene: &Scene) -> Params {
@@ -38,6 +38,11 @@ pub fn params_for(scene: &Scene) -> Params {
             ..placeholder
         };
         if let Some(s) = &m.soil {
+            if let (Some(seepage), Some(water)) = (s.seepage, &scene.materials[WATER as usize]) {
+                let g = scene.gravity[0].hypot(scene.gravity[1]);
+                mp.drag = seepage.drag(water.rho0, g) as f32;
+                mp.buoyancy = (water.rho0 / seepage.grain_density) as f32;
+            }
             mp.bulk = s.bulk as f32;
             mp.shear = s.shear as f32;
             mp.alpha_phi = s.alpha_phi() as f32;
@@ -78,5 +83,6 @@ pub fn sizes_for(scene: &Scene, params: &Params) -> Sizes {
         cells: params.n_cells as usize,
         partials: params.n_partials as usize,
         records: scene.records.iter().map(|set| set.kind).collect(),
+        coupled: scene.drag(),
     }
 }

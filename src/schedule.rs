@@ -70,6 +70,9 @@ fn fluid(s: &Scene) -> bool {
 fn soil(s: &Scene) -> bool {
     s.has(SOIL)
 }
+fn drag(s: &Scene) -> bool {
+    s.drag()
+}
 fn walls_and_fluid(s: &Scene) -> bool {
     s.wall_count > 0 && fluid(s)
 }
@@ -200,6 +203,34 @@ pub static STEP: &[PassDef] = &[
         binds: &[Control, Particles, Rates],
         twin: cpu::integrate::kick,
         when: always,
+    },
+    PassDef {
+        name: "drag_coefficient",
+        shader: "drag",
+        over: Over::Moving,
+        binds: &[
+            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate,
+        ],
+        twin: cpu::drag::drag_coefficient,
+        when: drag,
+    },
+    PassDef {
+        name: "drag",
+        shader: "drag",
+        over: Over::Moving,
+        binds: &[
+            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate, DragDv,
+        ],
+        twin: cpu::drag::drag,
+        when: drag,
+    },
+    PassDef {
+        name: "commit_drag",
+        shader: "drag",
+        over: Over::Moving,
+        binds: &[Control, Particles, DragDv],
+        twin: cpu::drag::commit_drag,
+        when: drag,
     },
     PassDef {
         name: "soil_stress",

@@ -109,7 +109,11 @@ pub struct MaterialParams {
     pub damping: f32,
     /// Fluids: dynamic viscosity mu (Pa s) of the laminar (Morris) viscous term.
     pub viscosity: f32,
-    pub _pad: [f32; 2],
+    /// Saturated soil: C = rho_w |g| / k, the Eq. (7) drag per unit volume of the mixture and
+    /// unit superficial velocity of its water (kg/(m^3 s)); 0 for a dry soil and the fluids.
+    pub drag: f32,
+    /// Saturated soil: rho_w / rho_s, its buoyancy per unit gravity where water covers it.
+    pub buoyancy: f32,
 }
 
 /// Stress state of a soil particle (and, on walls, the stress and velocity extrapolated from

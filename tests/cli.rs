@@ -165,6 +165,48 @@ fn bad_soil_parameters_are_named_with_their_values() {
 }
 
 #[test]
+fn bad_saturated_soil_parameters_are_named_with_their_values() {
+    let sand = |field: &str, value: serde_json::Value| {
+        let field = field.to_string();
+        error_in("submerged_layer", move |v| {
+            v["materials"]["sand"][field.as_str()] = value
+        })
+    };
+    let msg = sand("porosity", serde_json::json!(1.2));
+    assert_mentions(&msg, &["materials.sand.porosity", "(0, 1)", "1.2"]);
+    let msg = sand("hydraulic_conductivity", serde_json::json!(0.0));
+    assert_mentions(
+        &msg,
+        &["materials.sand.hydraulic_conductivity", "positive", "0"],
+    );
+    let msg = sand("grain_density", serde_json::json!(-2650.0));
+    assert_mentions(&msg, &["materials.sand.grain_density", "-2650"]);
+    let msg = sand("density", serde_json::json!(1800.0));
+    assert_mentions(&msg, &["materials.sand.density", "1558", "1800"]);
+    let msg = error_in("submerged_layer", |v| {
+        v["materials"]["sand"]
+            .as_object_mut()
+            .unwrap()
+            .remove("grain_density");
+    });
+    assert_mentions(
+        &msg,
+        &["materials.sand.grain_density", "missing", "porosity"],
+    );
+    let msg = error_in("submerged_layer", |v| {
+        v["materials"]["water"]["porosity"] = serde_json::json!(0.4)
+    });
+    assert_mentions(&msg, &["materials.water.porosity", "soil only"]);
+    let msg = error_in("soil_at_rest", |v| {
+        v["materials"]["sand"]
+            .as_object_mut()
+            .unwrap()
+            .remove("density");
+    });
+    assert_mentions(&msg, &["materials.sand.density", "missing"]);
+}
+
+#[test]
 fn malformed_json_reports_line_and_column() {
     let msg = match parse_scene("{ \"name\": \"x\", ", "broken.json") {
         Ok(_) => panic!("accepted"),

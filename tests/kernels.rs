@@ -445,12 +445,20 @@ fn soil_state() -> (sph3::Scene, CpuBackend) {
         v["materials"]["rods"]["cohesion"] = serde_json::json!(300.0);
         v["materials"]["rods"]["dilatancy_angle"] = serde_json::json!(5.0);
         v["materials"]["rods"]["damping"] = serde_json::json!(2.0);
+        // Saturated: pore water on the sites of the column's lower left corner.
+        let rods = v["materials"]["rods"].as_object_mut().unwrap();
+        rods.remove("density");
+        rods.insert("porosity".into(), serde_json::json!(0.4));
+        rods.insert("hydraulic_conductivity".into(), serde_json::json!(2e-4));
+        rods.insert("grain_density".into(), serde_json::json!(2650.0 / 0.6));
         v["materials"]["water"] = serde_json::json!({ "kind": "water", "density": 1000.0 });
-        v["bodies"].as_array_mut().unwrap().push(serde_json::json!({
-            "material": "water",
-            "rectangle": { "min": [0.3, 0.0], "max": [0.4, 0.05] },
-            "hydrostatic": true
-        }));
+        for rectangle in [[[0.3, 0.0], [0.4, 0.05]], [[0.0, 0.0], [0.08, 0.04]]] {
+            v["bodies"].as_array_mut().unwrap().push(serde_json::json!({
+                "material": "water",
+                "rectangle": { "min": rectangle[0], "max": rectangle[1] },
+                "hydrostatic": true
+            }));
+        }
         v["walls"][0]["slip"] = serde_json::json!("free");
         v["walls"].as_array_mut().unwrap().push(serde_json::json!({
             "rectangle": { "min": [0.45, 0.0], "max": [0.47, 0.04] }, "slip": "no_slip"

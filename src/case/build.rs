@@ -1,5 +1,6 @@
 //! The initial particles of a validated case: walls first, then the bodies' particles on the
-//! free lattice sites, stored material by material in `state::GROUP_ORDER` so that every
+//! free lattice sites of their layer (soil and fluids on two, so a saturated soil's pore water
+//! shares its sites), stored material by material in `state::GROUP_ORDER` so that every
 //! material (and the fluids together) is one contiguous range, and the soil's initial records.
 
 use super::geometry::{Lattice, Region, Taken};
@@ -17,19 +18,38 @@ pub(super) struct Built {
     pub records: Vec<RecordSet>,
 }
 
-/// Visits the free lattice sites of shape after shape: a site belongs to the first shape that
-/// claims it. Reports the sites tested to `progress`.
+/// The layers a shape fills: soil on the solid layer, water and air on the fluid layer, so the
+/// pore water of a saturated soil occupies the soil's sites (the paper's overlapping layers).
+/// Walls and dry soil take both layers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Layers {
+    Solid,
+    Fluid,
+    Both,
+}
+
+/// Visits the free lattice sites of shape after shape: on each layer, a site belongs to the
+/// first shape that claims it. Reports the sites tested to `progress`.
 struct Filler<'a> {
     lattice: Lattice,
-    taken: Taken,
+    solid: Taken,
+    fluid: Taken,
     progress: &'a mut dyn FnMut(u64),
 }
 
 impl Filler<'_> {
-    fn visit(&mut self, region: &Region, mut site: impl FnMut([f64; 2])) {
-        let taken = &mut self.taken;
+    fn visit(&mut self, region: &Region, layers: Layers, mut site: impl FnMut([f64; 2])) {
+        let (solid, fluid) = (&mut self.solid, &mut self.fluid);
         let claim = |s, pos| {
-            if taken.insert(s) {
+            let free = match layers {
+                Layers::Solid => solid.insert(s),
+                Layers::Fluid => fluid.insert(s),
+                // Both claimed, or neither: a site free on one layer only stays empty.
+                Layers::Both => {
+                    solid.is_free(s) && fluid.is_free(s) && solid.insert(s) && fluid.insert(s)
+                }
+            };
+            if free {
                 site(pos)
             }
         };
@@ -50,7 +70,8 @@ pub(super) fn particles(
     let lattice = Lattice::new(dx);
     let mut fill = Filler {
         lattice,
-        taken: Taken::new(&lattice, &case.domain),
+        solid: Taken::new(&lattice, &case.domain),
+        fluid: Taken::new(&lattice, &case.domain),
         progress,
     };
     let mut particles = walls(wall_regions, dx, materials, &mut fill)?;
@@ -125,7 +146,7 @@ fn walls(
     let mut particles = Vec::new();
     for (w, (region, phase)) in walls.iter().enumerate() {
         let before = particles.len();
-        fill.visit(region, |pos| {
+        fill.visit(region, Layers::Both, |pos| {
             particles.push(Particle {
                 pos: [pos[0] as f32, pos[1] as f32],
                 vel: [0.0; 2],
@@ -146,8 +167,8 @@ fn walls(
 }
 
 /// Appends the bodies' particles in case order to `out`: density and pressure hydrostatic
-/// below a `hydrostatic` water body's top, a soil's stress as its material's `initial_stress`
-/// asks. Returns the initial stress of each (zero for fluids), where `soil` asks for them.
+/// below a `hydrostatic` water body's top, a soil's (effective) stress as its material's
+/// `initial_stress` asks. Returns the initial stress of each (zero for fluids), where `soil` asks for them.
 fn bodies(
     case: &CaseFile,
     dx: f64,
@@ -170,16 +191,28 @@ fn bodies(
             );
         }
         let stiffness = mat.rho0 * mat.c0 * mat.c0 / 7.0;
+        // The weight the skeleton carries: a saturated soil in a scene with water is taken as
+        // submerged, its effective stress from the buoyant density (1 - n) (rho_s - rho_w).
+        let water = materials[state::WATER as usize].as_ref();
+        let weight_density = match (mat.soil.and_then(|m| m.seepage), water) {
+            (Some(s), Some(w)) => mat.rho0 * (1.0 - w.rho0 / s.grain_density),
+            _ => mat.rho0,
+        };
         let top = region.bounds().1[1];
         let before = out.len();
-        fill.visit(region, |pos| {
+        let layers = match &mat.soil {
+            Some(m) if m.seepage.is_some() => Layers::Solid,
+            Some(_) => Layers::Both,
+            None => Layers::Fluid,
+        };
+        fill.visit(region, layers, |pos| {
             let mut rho = mat.rho0;
             let mut p = 0.0;
             let mut stress = [0.0; 4];
             if let Some(soil) = &mat.soil {
                 let depth = top - pos[1];
                 let syy = match soil.initial_stress {
-                    InitialStress::Geostatic => -mat.rho0 * (-case.gravity[1]) * depth,
+                    InitialStress::Geostatic => -weight_density * (-case.gravity[1]) * depth,
                     InitialStress::Zero => 0.0,
                 };
                 let sxx = soil.k0 * syy;

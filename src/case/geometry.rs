@@ -226,14 +226,27 @@ impl Taken {
         (w * h / 8.0) as u64
     }
 
-    /// Claims a site; false if it was claimed before (or lies outside the domain).
-    pub fn insert(&mut self, (i, j): (i64, i64)) -> bool {
+    /// The word and bit of a site inside the domain.
+    fn bit(&self, (i, j): (i64, i64)) -> Option<(usize, u64)> {
         let (x, y) = (i - self.origin.0, j - self.origin.1);
         if x < 0 || y < 0 || x >= self.width || y >= self.height {
-            return false;
+            return None;
         }
         let k = (y * self.width + x) as usize;
-        let (word, bit) = (k / 64, 1u64 << (k % 64));
+        Some((k / 64, 1u64 << (k % 64)))
+    }
+
+    /// Whether a site inside the domain is unclaimed.
+    pub fn is_free(&self, site: (i64, i64)) -> bool {
+        self.bit(site)
+            .is_some_and(|(word, bit)| self.bits[word] & bit == 0)
+    }
+
+    /// Claims a site; false if it was claimed before (or lies outside the domain).
+    pub fn insert(&mut self, site: (i64, i64)) -> bool {
+        let Some((word, bit)) = self.bit(site) else {
+            return false;
+        };
         let free = self.bits[word] & bit == 0;
         self.bits[word] |= bit;
         free

@@ -74,7 +74,11 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
     let shapes = || walls.iter().map(|w| &w.0).chain(&regions);
     let particles = shapes().map(|r| r.area()).sum::<f64>() / (dx * dx);
     let soil = materials[SOIL as usize].is_some();
-    let need = memory::build_bytes(particles as u64, soil, Taken::bytes(&lattice, &case.domain));
+    let need = memory::build_bytes(
+        particles as u64,
+        soil,
+        2 * Taken::bytes(&lattice, &case.domain),
+    );
     if let Some(why) = memory::shortfall(need, "to set up", dx, particles as u64) {
         return fail("particle_spacing", why);
     }

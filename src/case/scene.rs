@@ -6,7 +6,9 @@ use std::collections::BTreeMap;
 use super::geometry::Region;
 use super::schema::{InitialStress, KernelKind, MaterialKind, Rect};
 use crate::records::RecordSet;
-use crate::state::{MATERIAL_SLOTS, OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, Particle};
+use crate::state::{
+    MATERIAL_SLOTS, OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, Particle, SOIL, WATER,
+};
 
 #[derive(Debug, Clone)]
 pub struct Material {
@@ -41,6 +43,29 @@ pub struct SoilModel {
     pub initial_stress: InitialStress,
     pub k0: f64,
     pub artificial_stress: f64,
+    /// The pore-water coupling of a saturated soil.
+    pub seepage: Option<Seepage>,
+}
+
+/// What a saturated soil's skeleton exchanges with its pore water (Eq. 7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Seepage {
+    /// Porosity n.
+    pub porosity: f64,
+    /// Hydraulic conductivity k, m/s.
+    pub conductivity: f64,
+    /// Grain density rho_s, kg/m^3; the skeleton's density is (1 - n) rho_s.
+    pub grain_density: f64,
+}
+
+impl Seepage {
+    /// C = rho_w |g| / k: the drag per unit volume of the mixture, F = C (u - v_s) on the soil,
+    /// with u the superficial velocity of the water layer, so that u - v_s is Darcy's flux
+    /// q = n (v_w - v_s) and F the seepage force gamma_w q / k (the paper's Eq. 7 with v_w the
+    /// pore velocity).
+    pub fn drag(&self, rho_w: f64, g: f64) -> f64 {
+        rho_w * g / self.conductivity
+    }
 }
 
 impl SoilModel {
@@ -112,6 +137,8 @@ pub enum Observer {
         name: String,
         quantity: Quantity,
         point: [f64; 2],
+        /// Only this material's particles (all moving particles without one).
+        slot: Option<u32>,
     },
     KineticEnergy {
         name: String,
@@ -281,6 +308,15 @@ impl Scene {
         self.particles[self.wall_count..]
             .iter()
             .any(|p| p.phase == slot)
+    }
+
+    /// Whether its soil and water exchange the drag of Eq. (7): a saturated soil (one with
+    /// porosity, conductivity and grain density) and water particles.
+    pub fn drag(&self) -> bool {
+        let saturated = (self.material(SOIL))
+            .and_then(|m| m.soil)
+            .is_some_and(|s| s.seepage.is_some());
+        saturated && self.has(SOIL) && self.has(WATER)
     }
 
     /// The material in a slot, if the scene has it.

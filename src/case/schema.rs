@@ -81,8 +81,9 @@ pub enum MaterialKind {
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
     pub kind: MaterialKind,
-    /// Reference density, kg/m^3.
-    pub density: f64,
+    /// Reference density, kg/m^3 (a saturated soil: its dry density (1 - n) grain_density,
+    /// which it may leave out).
+    pub density: Option<f64>,
     /// Numerical sound speed, m/s (default 10 sqrt(2 g H) of the tallest body).
     pub sound_speed: Option<f64>,
     /// Monaghan's artificial viscosity alpha (default 0.02).
@@ -114,6 +115,12 @@ pub struct MaterialSpec {
     pub k0: Option<f64>,
     /// Soil: artificial stress coefficient against the tensile instability (default 0.5).
     pub artificial_stress: Option<f64>,
+    /// Saturated soil: porosity n, in (0, 1).
+    pub porosity: Option<f64>,
+    /// Saturated soil: hydraulic conductivity k (Darcy's q = k i), m/s.
+    pub hydraulic_conductivity: Option<f64>,
+    /// Saturated soil: density of the grains rho_s, kg/m^3.
+    pub grain_density: Option<f64>,
 }
 
 /// Initial stress of a soil body.

@@ -4,7 +4,7 @@
 use std::collections::HashSet;
 
 use super::geometry::Region;
-use super::scene::{Material, Observer, Quantity, RunControls, SoilModel};
+use super::scene::{Material, Observer, Quantity, RunControls, Seepage, SoilModel};
 use super::schema::{
     CaseFile, InitialStress, Leaving, MaterialKind, MaterialSpec, ObserverKind, Rect, RunSpec, Slip,
 };
@@ -120,6 +120,12 @@ fn no_soil_fields(field: &str, spec: &MaterialSpec) -> Check<()> {
         ("initial_stress", spec.initial_stress.is_some()),
         ("k0", spec.k0.is_some()),
         ("artificial_stress", spec.artificial_stress.is_some()),
+        ("porosity", spec.porosity.is_some()),
+        (
+            "hydraulic_conductivity",
+            spec.hydraulic_conductivity.is_some(),
+        ),
+        ("grain_density", spec.grain_density.is_some()),
     ];
     match given.iter().find(|g| g.1) {
         Some((name, _)) => fail(
@@ -127,6 +133,66 @@ fn no_soil_fields(field: &str, spec: &MaterialSpec) -> Check<()> {
             format!("applies to soil only, not to {}", kind_name(spec.kind)),
         ),
         None => Ok(()),
+    }
+}
+
+/// The pore-water coupling of a saturated soil: porosity, hydraulic conductivity and grain
+/// density together, or none of them (a dry soil).
+fn seepage(field: &str, spec: &MaterialSpec) -> Check<Option<Seepage>> {
+    let given = [
+        ("porosity", spec.porosity),
+        ("hydraulic_conductivity", spec.hydraulic_conductivity),
+        ("grain_density", spec.grain_density),
+    ];
+    if given.iter().all(|g| g.1.is_none()) {
+        return Ok(None);
+    }
+    if let Some((name, _)) = given.iter().find(|g| g.1.is_none()) {
+        return fail(
+            format!("{field}.{name}"),
+            "missing: a saturated soil needs porosity, hydraulic_conductivity and grain_density",
+        );
+    }
+    let [n, k, rho_s] = given.map(|g| g.1.unwrap_or_default());
+    if !(n.is_finite() && n > 0.0 && n < 1.0) {
+        return fail(
+            format!("{field}.porosity"),
+            format!("must lie in (0, 1), got {n}"),
+        );
+    }
+    if !(k.is_finite() && k > 0.0) {
+        return fail(
+            format!("{field}.hydraulic_conductivity"),
+            format!("must be a positive conductivity in m/s, got {k}"),
+        );
+    }
+    Ok(Some(Seepage {
+        porosity: n,
+        conductivity: k,
+        grain_density: positive(&format!("{field}.grain_density"), rho_s)?,
+    }))
+}
+
+/// A material's density: as given, or a saturated soil's dry density (1 - n) rho_s, which it
+/// may leave out (if given, it must agree within 0.1 %).
+fn density(field: &str, spec: &MaterialSpec, soil: Option<&SoilModel>) -> Check<f64> {
+    let dry = soil
+        .and_then(|m| m.seepage)
+        .map(|s| (1.0 - s.porosity) * s.grain_density);
+    match (spec.density, dry) {
+        (Some(rho), Some(dry)) if (rho - dry).abs() > 1e-3 * dry => fail(
+            format!("{field}.density"),
+            format!(
+                "a saturated soil's density is its dry density (1 - porosity) grain_density = \
+                 {dry:.1} kg/m^3, got {rho}: leave it out"
+            ),
+        ),
+        (_, Some(dry)) => Ok(dry),
+        (Some(rho), None) => positive(&format!("{field}.density"), rho),
+        (None, None) => fail(
+            format!("{field}.density"),
+            "missing: give the material's density in kg/m^3",
+        ),
     }
 }
 
@@ -227,6 +293,7 @@ fn soil_model(field: &str, spec: &MaterialSpec) -> Check<SoilModel> {
         );
     }
     Ok(SoilModel {
+        seepage: seepage(field, spec)?,
         bulk,
         shear,
         friction_deg: phi,
@@ -401,7 +468,6 @@ pub(super) fn materials(
                 ),
             );
         }
-        let rho0 = positive(&format!("{field}.density"), spec.density)?;
         let soil = match spec.kind {
             MaterialKind::Soil => Some(soil_model(&field, spec)?),
             _ => {
@@ -409,6 +475,7 @@ pub(super) fn materials(
                 None
             }
         };
+        let rho0 = density(&field, spec, soil.as_ref())?;
         let c0 = match (soil, spec.sound_speed) {
             (Some(_), Some(_)) => {
                 return fail(
@@ -558,13 +625,20 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 if spec.name.is_some() {
                     return fail(
                         format!("{field}.name"),
-                        "a probe's column is always named <quantity>@<x>,<y>: remove the name",
+                        "a probe's column is always named <quantity>@<x>,<y> (with a material, \
+                         <quantity>:<material>@<x>,<y>): remove the name",
                     );
                 }
+                let slot = material_slot(false)?;
+                let of = match &spec.material {
+                    Some(m) => format!(":{m}"),
+                    None => String::new(),
+                };
                 Observer::Probe {
-                    name: format!("{q}@{},{}", point[0], point[1]),
+                    name: format!("{q}{of}@{},{}", point[0], point[1]),
                     quantity,
                     point,
+                    slot,
                 }
             }
             ObserverKind::KineticEnergy => Observer::KineticEnergy {

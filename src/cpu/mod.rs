@@ -6,6 +6,7 @@
 //! tests' tolerances are the contract.
 
 pub mod density;
+pub mod drag;
 pub mod hash;
 pub mod health;
 pub mod integrate;

@@ -7,7 +7,7 @@ use super::lanes::{
 };
 use super::{State, simd};
 use crate::kernel::{Support, dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w};
-use crate::state::{Params, Particle, SOIL, Soil, WALL_FREE_SLIP, is_moving, is_wall};
+use crate::state::{Params, Particle, SOIL, Soil, WALL_FREE_SLIP, WATER, is_moving, is_wall};
 
 /// Exponent n of the artificial stress's f^n, f = W(r) / W(dx) (Bui et al. 2008).
 pub const ART_EXPONENT: f32 = 2.55;
@@ -98,7 +98,43 @@ fn body_force(params: &Params, pi: &Particle) -> [f32; 2] {
     ]
 }
 
-/// Acceleration of every soil particle: the tensor sum of `soil_acceleration`.
+/// A saturated soil's buoyancy, -(rho_w / rho_s) g times its water cover, at most 1 (the WGSL
+/// `soil_buoyancy`).
+#[inline(always)]
+fn soil_buoyancy(
+    params: &Params,
+    pi: &Particle,
+    particles: &[Particle],
+    cell_count: &[u32],
+    cell_start: &[u32],
+    sorted: &[u32],
+) -> [f32; 2] {
+    let sup = Support::of(params);
+    let (mut water, mut own) = (0.0f32, 0.0f32);
+    for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+        let pj = particles[j];
+        if pj.phase != WATER && pj.phase != SOIL {
+            return;
+        }
+        let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+        let r2 = dot(r, r);
+        if r2 >= sup.support2 {
+            return;
+        }
+        let vol_w =
+            pj.mass / pj.rho * kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel);
+        if pj.phase == WATER {
+            water += vol_w;
+        } else {
+            own += vol_w;
+        }
+    });
+    let b = params.materials[SOIL as usize].buoyancy * (water / own).min(1.0);
+    [-b * params.gravity[0], -b * params.gravity[1]]
+}
+
+/// Acceleration of every soil particle: the tensor sum of `soil_acceleration`, gravity, and a
+/// saturated soil's buoyancy.
 pub fn soil_momentum(s: &mut State) {
     let b = &mut s.buf;
     if b.control.done() {
@@ -116,7 +152,12 @@ pub fn soil_momentum(s: &mut State) {
                 let acc =
                     soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted);
                 let g = body_force(params, pi);
-                [acc[0] + g[0], acc[1] + g[1]]
+                let mut acc = [acc[0] + g[0], acc[1] + g[1]];
+                if params.materials[SOIL as usize].buoyancy > 0.0 {
+                    let b = soil_buoyancy(params, pi, particles, cell_count, cell_start, sorted);
+                    acc = [acc[0] + b[0], acc[1] + b[1]];
+                }
+                acc
             })
         },
     );

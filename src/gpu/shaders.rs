@@ -57,6 +57,11 @@ pub const KERNELS: &[(&str, &str, Prelude)] = &[
         Prelude::Neighbours,
     ),
     (
+        "drag",
+        include_str!("../../shaders/drag.wgsl"),
+        Prelude::Neighbours,
+    ),
+    (
         "timestep",
         include_str!("../../shaders/timestep.wgsl"),
         Prelude::Common,

@@ -1,0 +1,106 @@
+// Soil-water coupling of the paper's Eq. (7), pairwise and implicit. The water layer carries
+// rho_w per unit volume of the mixture and moves, inside the soil, at the superficial velocity
+// u = q + v_s (its continuity is then the mixture's volume balance), so the drag per unit volume
+// is the seepage force j = gamma_w (u - v_s) / k = gamma_w q / k. A soil particle i and a water
+// particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C V_i V_j W_ij, C = rho_w |g| / k.
+// `drag_coefficient` sums beta_i = sum_j kappa_ij / m_i; `drag` takes the exchange implicitly
+// on the kicked velocities,
+// f_ij = kappa_ij (v_j - v_i) / (1 + dt (beta_i + beta_j)): backward Euler for a uniform
+// mixture and a convex combination of velocities everywhere (stable at any dt), f_ji = -f_ij
+// (the momentum given equals the momentum taken); `commit_drag` adds the increments once every
+// particle has read its neighbours.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(3) var<uniform> dispatch: Dispatch;
+@group(0) @binding(1) var<storage, read> control: Control;
+@group(0) @binding(4) var<storage, read_write> particles: array<Particle>;
+@group(0) @binding(9) var<storage, read> cell_count: array<u32>;
+@group(0) @binding(10) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(12) var<storage, read> sorted: array<u32>;
+@group(0) @binding(16) var<storage, read_write> drag_rate: array<f32>;
+@group(0) @binding(17) var<storage, read_write> drag_dv: array<vec2<f32>>;
+
+// No particle has this phase.
+const NO_PARTNER: u32 = 0xffffffffu;
+
+// The partner phase of a drag pair: water for soil, soil for water, none otherwise.
+fn partner(phase: u32) -> u32 {
+    return select(select(NO_PARTNER, SOIL, phase == WATER), WATER, phase == SOIL);
+}
+
+@compute @workgroup_size(WG)
+fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = dispatch_index(gid, nwg);
+    let dt = control.dt;
+    if (i >= dispatch.end || dt == 0.0) {
+        return;
+    }
+    let pi = particles[i];
+    let other = partner(pi.phase);
+    let sup = support();
+    var partners = 0.0;
+    let c = cell_coords(pi.pos);
+    for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
+        let range = neighbour_row(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let pj = particles[sorted[k]];
+            if (pj.phase != other) {
+                continue;
+            }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= sup.support2) {
+                continue;
+            }
+            partners += pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
+        }
+    }
+    // beta_i = sum_j C W_ij V_i V_j / m_i = C sum_j V_j W_ij / rho_i.
+    drag_rate[i] = params.materials[SOIL].drag * partners / pi.rho;
+}
+
+@compute @workgroup_size(WG)
+fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = dispatch_index(gid, nwg);
+    let dt = control.dt;
+    if (i >= dispatch.end || dt == 0.0) {
+        return;
+    }
+    let pi = particles[i];
+    let other = partner(pi.phase);
+    let sup = support();
+    let beta_i = drag_rate[i];
+    var sum = vec2<f32>(0.0);
+    let c = cell_coords(pi.pos);
+    for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
+        let range = neighbour_row(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let j = sorted[k];
+            let pj = particles[j];
+            if (pj.phase != other) {
+                continue;
+            }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= sup.support2) {
+                continue;
+            }
+            let vol_w = pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
+            sum += vol_w / (1.0 + dt * (beta_i + drag_rate[j])) * (pj.vel - pi.vel);
+        }
+    }
+    // dv_i = dt / m_i sum_j kappa_ij (...) = dt C / rho_i sum_j V_j W_ij (...).
+    drag_dv[i] = sum * (dt * params.materials[SOIL].drag / pi.rho);
+}
+
+@compute @workgroup_size(WG)
+fn commit_drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = dispatch_index(gid, nwg);
+    if (i >= dispatch.end || control.dt == 0.0) {
+        return;
+    }
+    if (partner(particles[i].phase) == NO_PARTNER) {
+        return;
+    }
+    particles[i].vel = particles[i].vel + drag_dv[i];
+}

@@ -1,0 +1,233 @@
+//! Saturated soil: the soil-water drag of Eq. (7) against its closed forms, on both backends.
+
+mod common;
+
+use sph3::buffers::Buf;
+use sph3::cpu::CpuBackend;
+use sph3::gpu::GpuBackend;
+use sph3::observe::surface_height;
+use sph3::schedule::pass;
+use sph3::state::{Particle, SOIL, Soil, WATER};
+use sph3::{Scene, Simulation};
+
+/// Toyoura sand (VALIDATION.md section 4): porosity, hydraulic conductivity, grain density.
+const N: f64 = 0.412;
+const K: f64 = 2e-4;
+const RHO_S: f64 = 2650.0;
+const RHO_W: f64 = 1000.0;
+const G: f64 = 9.81;
+
+const PASSES: [&str; 8] = [
+    "clear_cells",
+    "count_cells",
+    "scan_cells",
+    "scatter_cells",
+    "sort_cells",
+    "drag_coefficient",
+    "drag",
+    "commit_drag",
+];
+
+/// The sand layer of `cases/soil_at_rest.json` made saturated, with water on its sites moving
+/// at `v_w` and the skeleton at rest.
+fn mixture(v_w: [f64; 2]) -> Scene {
+    common::case_with("soil_at_rest", |v| {
+        v["particle_spacing"] = serde_json::json!(0.01);
+        let sand = &mut v["materials"]["sand"];
+        sand.as_object_mut().unwrap().remove("density");
+        sand["porosity"] = serde_json::json!(N);
+        sand["hydraulic_conductivity"] = serde_json::json!(K);
+        sand["grain_density"] = serde_json::json!(RHO_S);
+        v["materials"]["water"] = serde_json::json!({ "kind": "water", "density": RHO_W });
+        v["bodies"].as_array_mut().unwrap().push(serde_json::json!({
+            "material": "water",
+            "rectangle": { "min": [0.0, 0.0], "max": [0.4, 0.2] },
+            "velocity": v_w
+        }));
+    })
+}
+
+/// Runs the hash and the three drag passes with a step of `dt` on the CPU, and on the GPU from
+/// the same hashed state where an adapter opens: (backend, particles after, drag rates).
+fn drag_step(scene: &Scene, dt: f32) -> Vec<(&'static str, Vec<Particle>, Vec<f32>)> {
+    let mut cpu = CpuBackend::new(scene);
+    cpu.state.buf.control.target = 1.0;
+    cpu.state.buf.control.dt = dt;
+    let (hash, drag) = PASSES.split_at(5);
+    for name in hash {
+        cpu.run_pass(pass(name));
+    }
+    let gpu = common::gpu().map(|ctx| {
+        let gpu = GpuBackend::new(scene, ctx).unwrap();
+        common::load_from(&gpu, &cpu);
+        for name in drag {
+            gpu.run_pass(pass(name)).unwrap();
+        }
+        let particles = gpu.read::<Particle>(Buf::Particles).unwrap();
+        ("gpu", particles, gpu.read::<f32>(Buf::DragRate).unwrap())
+    });
+    for name in drag {
+        cpu.run_pass(pass(name));
+    }
+    let b = &cpu.state.buf;
+    let mut out = vec![("cpu", b.particles.clone(), b.drag_rate.clone())];
+    out.extend(gpu);
+    out
+}
+
+/// Away from the layer's edges by more than the support: complete neighbourhoods.
+fn interior(p: &Particle) -> bool {
+    (0.05..=0.35).contains(&p.pos[0]) && (0.05..=0.15).contains(&p.pos[1])
+}
+
+fn momentum(ps: &[Particle]) -> [f64; 2] {
+    let mut m = [0.0; 2];
+    for p in ps.iter().filter(|p| p.phase == SOIL || p.phase == WATER) {
+        for (m, v) in m.iter_mut().zip(p.vel) {
+            *m += p.mass as f64 * v as f64;
+        }
+    }
+    m
+}
+
+/// In a uniform mixture each phase's drag rate is beta = C / rho (C = rho_w g / k, rho the
+/// phase's density per unit volume: the dry density, and rho_w), and one implicit step takes
+/// the relative velocity from dv to dv / (1 + dt (beta_s + beta_w)) (backward Euler), at a step
+/// 40x the explicit limit and at one well inside it; the momentum the water loses is the
+/// momentum the soil gains.
+#[test]
+fn drag_relaxes_a_uniform_mixture_by_backward_euler_and_conserves_momentum() {
+    let v0 = 0.01;
+    let scene = mixture([v0, 0.0]);
+    let c = RHO_W * G / K;
+    let rho_dry = (1.0 - N) * RHO_S;
+    let (beta_s, beta_w) = (c / rho_dry, c / RHO_W);
+    for dt in [1e-3f32, 1e-5] {
+        let ratio = 1.0 / (1.0 + dt as f64 * (beta_s + beta_w));
+        for (backend, after, rates) in drag_step(&scene, dt) {
+            let scale: f64 = (scene.particles.iter()).map(|p| p.mass as f64 * v0).sum();
+            let (before, now) = (momentum(&scene.particles), momentum(&after));
+            let lost = ((now[0] - before[0]).abs() + (now[1] - before[1]).abs()) / scale;
+            let mut worst_rate: f64 = 0.0;
+            let mut worst_ratio: f64 = 0.0;
+            let mut checked = 0;
+            for (k, p) in after.iter().enumerate() {
+                if !interior(p) {
+                    continue;
+                }
+                let (beta, v_then) = match p.phase {
+                    SOIL => (beta_s, 0.0),
+                    WATER => (beta_w, v0),
+                    _ => continue,
+                };
+                worst_rate = worst_rate.max((rates[k] as f64 / beta - 1.0).abs());
+                // Each phase's share of the relaxed relative velocity, by its drag rate.
+                let dv = v0 * (1.0 - ratio);
+                let expected = match p.phase {
+                    SOIL => v_then + dv * beta_s / (beta_s + beta_w),
+                    _ => v_then - dv * beta_w / (beta_s + beta_w),
+                };
+                worst_ratio = worst_ratio.max((p.vel[0] as f64 - expected).abs() / v0);
+                checked += 1;
+            }
+            eprintln!(
+                "{backend}, dt = {dt:e} (dt (beta_s + beta_w) = {:.3}): {checked} interior \
+                 particles, drag rate within {:.2e} of C / rho, velocity within {:.2e} v0 of \
+                 backward Euler, momentum change {lost:.1e} of the total",
+                dt as f64 * (beta_s + beta_w),
+                worst_rate,
+                worst_ratio
+            );
+            assert!(checked > 500, "{backend}: {checked} interior particles");
+            assert!(
+                worst_rate <= 0.01,
+                "{backend}: drag rate off by {worst_rate:.2e}"
+            );
+            assert!(
+                worst_ratio <= 1e-3,
+                "{backend}: velocity off by {worst_ratio:.2e} v0"
+            );
+            assert!(lost <= 1e-6, "{backend}: momentum changed by {lost:.2e}");
+        }
+    }
+}
+
+/// VALIDATION.md section 4, the submerged layer: `cases/submerged_layer.json` (dx = 5 mm) to
+/// t = 0.1 s carries sigma'_yy = -gamma' depth within 2 % of gamma' D (2h from the walls and the
+/// sand surface), its pore water is hydrostatic within 1 % of rho_w g H_w, and the sand surface
+/// moves less than 0.5 dx.
+#[test]
+fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
+    let scene = common::case_with("submerged_layer", |_| {});
+    let (depth, width, water_top) = (0.2, 0.4, 0.3);
+    let gamma_b = (1.0 - N) * (RHO_S - RHO_W) * G;
+    let reach = 2.0 * scene.h;
+    let inside = |p: &Particle, top: f64| {
+        let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
+        x >= reach && x <= width - reach && y >= reach && y <= top - reach
+    };
+    let surface0 = surface_height(&scene, &scene.particles, SOIL, 0.2);
+    for backend in common::backends() {
+        let mut sim = Simulation::new(scene.clone(), backend).unwrap();
+        sim.advance_to(0.1)
+            .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
+        let state = sim.snapshot().unwrap();
+        let (ps, soil) = (&state.particles, state.records::<Soil>().unwrap());
+        let rms_max = |errors: &[f64]| {
+            let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+            (
+                rms,
+                errors.iter().fold(0.0f64, |m, e| m.max(e.abs())),
+                errors.len(),
+            )
+        };
+        let stress: Vec<f64> = (ps.iter().zip(soil))
+            .filter(|(p, _)| p.phase == SOIL && inside(p, depth))
+            .map(|(p, s)| {
+                (s.stress[1] as f64 + gamma_b * (depth - p.pos[1] as f64)) / (gamma_b * depth)
+            })
+            .collect();
+        let pore: Vec<f64> = (ps.iter())
+            .filter(|p| p.phase == WATER && inside(p, depth))
+            .map(|p| {
+                let hydrostatic = RHO_W * G * (water_top - p.pos[1] as f64);
+                (p.p as f64 - hydrostatic) / (RHO_W * G * water_top)
+            })
+            .collect();
+        let (s_rms, s_max, s_n) = rms_max(&stress);
+        let (p_rms, p_max, p_n) = rms_max(&pore);
+        let moved = surface_height(&scene, ps, SOIL, 0.2) - surface0;
+        let top_speed = (ps.iter())
+            .filter(|p| p.phase == SOIL || p.phase == WATER)
+            .map(|p| (p.vel[0] as f64).hypot(p.vel[1] as f64))
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{backend:?}: sigma'_yy against gamma' depth RMS {:.2} %, max {:.2} % of gamma' D \
+             ({s_n} particles); pore pressure RMS {:.2} %, max {:.2} % of rho_w g H_w ({p_n}); \
+             surface moved {:+.2} dx; max speed {top_speed:.2e} m/s",
+            100.0 * s_rms,
+            100.0 * s_max,
+            100.0 * p_rms,
+            100.0 * p_max,
+            moved / scene.dx
+        );
+        assert!(
+            s_n > 100 && p_n > 100,
+            "{s_n} soil and {p_n} water particles checked"
+        );
+        assert!(
+            s_max <= 0.02,
+            "{backend:?}: sigma'_yy off by {:.2} %",
+            100.0 * s_max
+        );
+        assert!(
+            p_rms <= 0.01,
+            "{backend:?}: pore pressure off by {:.2} % RMS",
+            100.0 * p_rms
+        );
+        assert!(
+            moved.abs() < 0.5 * scene.dx,
+            "{backend:?}: the surface moved {moved} m"
+        );
+    }
+}
