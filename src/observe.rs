@@ -1,5 +1,6 @@
 //! Observers evaluated on a snapshot: front position, surface height and profile, point probes,
-//! energies, speed, and the edge of a soil block that has not yielded.
+//! energies, speed, the edge of a soil block that has not yielded, the seepage flux through a
+//! line and the heave of a soil's surface.
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
 
@@ -9,7 +10,7 @@ use crate::params::params_for;
 use crate::physics::energy::soil_energy;
 use crate::records::RecordSet;
 use crate::snapshot::Snapshot;
-use crate::state::{Particle, SOIL, Soil, is_moving};
+use crate::state::{Particle, SOIL, Soil, WATER, is_moving};
 
 /// Values of one observer on a snapshot of all particles (walls included), one per column
 /// (see [`Observer::columns`]); appended to `out`.
@@ -59,10 +60,62 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
             moving(*slot).map(|p| speed2(p).sqrt()).fold(0.0, f64::max)
         }
         Observer::SurfaceHeight { slot, x, .. } => surface_height(scene, particles, *slot, *x),
+        Observer::DarcyFlux { slot, y, span, .. } => {
+            darcy_flux(scene, particles, *slot, *y, span_of(scene, *slot, *span))
+        }
+        Observer::Heave { slot, span, .. } => {
+            heave(scene, particles, *slot, span_of(scene, *slot, *span))
+        }
         Observer::SurfaceProfile { .. } | Observer::BlockEdge { .. } => {
             unreachable!("several columns or records: evaluated by `evaluate`")
         }
     }
+}
+
+/// An observer's span, or the material's extent in x at t = 0.
+fn span_of(scene: &Scene, slot: u32, span: Option<[f64; 2]>) -> [f64; 2] {
+    span.unwrap_or_else(|| {
+        let xs = scene.particles.iter().filter(|p| p.phase == slot);
+        let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.pos[0] as f64), hi.max(p.pos[0] as f64))
+        });
+        [lo - 0.5 * scene.dx, hi + 0.5 * scene.dx]
+    })
+}
+
+/// Stations dx apart across a span, at the centres of its dx-wide pieces.
+fn stations(scene: &Scene, [x0, x1]: [f64; 2]) -> impl Iterator<Item = f64> {
+    let n = (((x1 - x0) / scene.dx).round() as usize).max(1);
+    let step = (x1 - x0) / n as f64;
+    (0..n).map(move |k| x0 + (k as f64 + 0.5) * step)
+}
+
+/// Specific discharge through the horizontal line at `y` across `span`, m/s, positive up: the
+/// mean over stations dx apart of the water layer's vertical velocity, which inside a saturated
+/// soil is the superficial u = q + v_s, less the soil's (NaN where neither is near).
+pub fn darcy_flux(scene: &Scene, particles: &[Particle], soil: u32, y: f64, span: [f64; 2]) -> f64 {
+    let (mut sum, mut n) = (0.0, 0);
+    for x in stations(scene, span) {
+        let u = probe(scene, particles, Some(WATER), Quantity::Vy, [x, y]);
+        let v = probe(scene, particles, Some(soil), Quantity::Vy, [x, y]);
+        if u.is_finite() && v.is_finite() {
+            sum += u - v;
+            n += 1;
+        }
+    }
+    if n > 0 { sum / n as f64 } else { f64::NAN }
+}
+
+/// Mean rise of a material's surface across `span` since t = 0 (the scene's initial
+/// particles), m, over stations dx apart.
+pub fn heave(scene: &Scene, particles: &[Particle], slot: u32, span: [f64; 2]) -> f64 {
+    let rises: Vec<f64> = stations(scene, span)
+        .map(|x| {
+            surface_height(scene, particles, slot, x)
+                - surface_height(scene, &scene.particles, slot, x)
+        })
+        .collect();
+    rises.iter().sum::<f64>() / rises.len() as f64
 }
 
 /// Top (centre + dx / 2) of the material's highest particle within dx of `x`, or 0 where none

@@ -204,6 +204,24 @@ fn bad_saturated_soil_parameters_are_named_with_their_values() {
             .remove("density");
     });
     assert_mentions(&msg, &["materials.sand.density", "missing"]);
+    let msg = error_in("soil_at_rest", |v| {
+        v["observers"][0] = serde_json::json!({
+            "name": "q", "kind": "darcy_flux", "material": "sand", "y": 0.1
+        })
+    });
+    assert_mentions(&msg, &["observers[0].material", "dry soil", "porosity"]);
+    let msg = error_in("submerged_layer", |v| {
+        v["observers"][0] = serde_json::json!({
+            "name": "rise", "kind": "heave", "material": "sand", "span": [0.3, 0.1]
+        })
+    });
+    assert_mentions(&msg, &["observers[0].span", "x0 < x1"]);
+    let msg = error_in("submerged_layer", |v| {
+        v["observers"][0] = serde_json::json!({
+            "name": "rise", "kind": "heave", "material": "sand", "y": 0.1
+        })
+    });
+    assert_mentions(&msg, &["observers[0].y", "heave"]);
 }
 
 #[test]

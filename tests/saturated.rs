@@ -5,7 +5,7 @@ mod common;
 use sph3::buffers::Buf;
 use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
-use sph3::observe::surface_height;
+use sph3::observe::{darcy_flux, heave, surface_height};
 use sph3::schedule::pass;
 use sph3::state::{Particle, SOIL, Soil, WATER};
 use sph3::{Scene, Simulation};
@@ -230,4 +230,36 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
             "{backend:?}: the surface moved {moved} m"
         );
     }
+}
+
+/// `darcy_flux` reads the water layer's vertical velocity less the soil's through its line;
+/// `heave` the mean rise of the soil's surface since t = 0.
+#[test]
+fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
+    let scene = mixture([0.0, 0.0]);
+    let mut ps = scene.particles.clone();
+    let (u, v_s, rise) = (3e-4f32, 1e-4f32, 0.004f32);
+    for p in &mut ps {
+        match p.phase {
+            WATER => p.vel[1] = u,
+            SOIL => {
+                p.vel[1] = v_s;
+                p.pos[1] += rise;
+            }
+            _ => {}
+        }
+    }
+    let span = [0.05, 0.35];
+    let q = darcy_flux(&scene, &ps, SOIL, 0.1, span);
+    let h = heave(&scene, &ps, SOIL, span);
+    eprintln!(
+        "darcy_flux {q:.4e} m/s (u - v_s = {:.4e}), heave {h:.5} m",
+        u - v_s
+    );
+    assert!(
+        (q - (u - v_s) as f64).abs() <= 1e-6 * (u as f64),
+        "darcy_flux {q}"
+    );
+    assert!((h - rise as f64).abs() <= 1e-6, "heave {h}");
+    assert_eq!(heave(&scene, &scene.particles, SOIL, span), 0.0);
 }

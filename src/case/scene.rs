@@ -167,6 +167,18 @@ pub enum Observer {
         slot: u32,
         threshold: f64,
     },
+    DarcyFlux {
+        name: String,
+        /// The saturated soil.
+        slot: u32,
+        y: f64,
+        span: Option<[f64; 2]>,
+    },
+    Heave {
+        name: String,
+        slot: u32,
+        span: Option<[f64; 2]>,
+    },
 }
 
 impl Observer {
@@ -180,7 +192,9 @@ impl Observer {
             | Observer::MaxSpeed { name, .. }
             | Observer::SurfaceHeight { name, .. }
             | Observer::SurfaceProfile { name, .. }
-            | Observer::BlockEdge { name, .. } => name,
+            | Observer::BlockEdge { name, .. }
+            | Observer::DarcyFlux { name, .. }
+            | Observer::Heave { name, .. } => name,
         }
     }
 

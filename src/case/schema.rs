@@ -239,6 +239,11 @@ pub enum ObserverKind {
     /// particles whose plastic strain stays below `threshold`, their largest x in bands of
     /// height, fitted by a line.
     BlockEdge,
+    /// Specific discharge q = n (v_w - v_s) through the horizontal line at `y` across `span`
+    /// in a saturated soil, m/s, positive up.
+    DarcyFlux,
+    /// Mean rise of a soil's surface across `span` since t = 0, m.
+    Heave,
 }
 
 /// An observer as written in the case.
@@ -257,4 +262,9 @@ pub struct ObserverSpec {
     pub stations: Option<Vec<f64>>,
     /// Plastic strain below which a `block_edge` observer counts a particle as undisturbed.
     pub threshold: Option<f64>,
+    /// Height of a `darcy_flux` observer's line, m.
+    pub y: Option<f64>,
+    /// [x0, x1] of a `darcy_flux` or `heave` observer, m (default the material's extent at
+    /// t = 0).
+    pub span: Option<[f64; 2]>,
 }

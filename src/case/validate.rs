@@ -96,6 +96,8 @@ fn observer_kind_name(kind: ObserverKind) -> &'static str {
         ObserverKind::SurfaceHeight => "surface_height",
         ObserverKind::SurfaceProfile => "surface_profile",
         ObserverKind::BlockEdge => "block_edge",
+        ObserverKind::DarcyFlux => "darcy_flux",
+        ObserverKind::Heave => "heave",
     }
 }
 
@@ -601,6 +603,41 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 )
             })
         };
+        // The soil an observer reads (`saturated`: one with pore water).
+        let soil_slot = |saturated: bool| -> Check<u32> {
+            let slot = material_slot(true)?.expect("required");
+            let model = materials[slot as usize].as_ref().and_then(|m| m.soil);
+            let kind = observer_kind_name(spec.kind);
+            let name = spec.material.as_deref().unwrap_or_default();
+            match model {
+                None => fail(
+                    format!("{field}.material"),
+                    format!("a {kind} observer reads a soil: `{name}` is not one"),
+                ),
+                Some(m) if saturated && m.seepage.is_none() => fail(
+                    format!("{field}.material"),
+                    format!(
+                        "a {kind} observer reads seepage: `{name}` is a dry soil (give it \
+                         porosity, hydraulic_conductivity and grain_density)"
+                    ),
+                ),
+                Some(_) => Ok(slot),
+            }
+        };
+        let span = || -> Check<Option<[f64; 2]>> {
+            match spec.span {
+                Some([a, b]) if !(a.is_finite() && b.is_finite() && a < b) => fail(
+                    format!("{field}.span"),
+                    format!("must be [x0, x1] with x0 < x1, got [{a}, {b}]"),
+                ),
+                Some([a, b]) => {
+                    let y = case.domain.min[1];
+                    check_inside(&format!("{field}.span"), [a, y], [b, y], &case.domain)?;
+                    Ok(Some([a, b]))
+                }
+                None => Ok(None),
+            }
+        };
         let obs = match spec.kind {
             ObserverKind::Front => Observer::Front {
                 name: named("front")?,
@@ -721,6 +758,28 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                     threshold,
                 }
             }
+            ObserverKind::DarcyFlux => {
+                let slot = soil_slot(true)?;
+                let y = spec.y.ok_or_else(|| {
+                    (
+                        format!("{field}.y"),
+                        "missing: a darcy_flux observer needs the height y of its line".to_string(),
+                    )
+                })?;
+                let x = case.domain.min[0];
+                check_inside(&format!("{field}.y"), [x, y], [x, y], &case.domain)?;
+                Observer::DarcyFlux {
+                    name: named("darcy_flux")?,
+                    slot,
+                    y,
+                    span: span()?,
+                }
+            }
+            ObserverKind::Heave => Observer::Heave {
+                name: named("heave")?,
+                slot: soil_slot(false)?,
+                span: span()?,
+            },
         };
         let misplaced = [
             (
@@ -737,6 +796,16 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 "threshold",
                 spec.threshold.is_some(),
                 matches!(spec.kind, ObserverKind::BlockEdge),
+            ),
+            (
+                "y",
+                spec.y.is_some(),
+                matches!(spec.kind, ObserverKind::DarcyFlux),
+            ),
+            (
+                "span",
+                spec.span.is_some(),
+                matches!(spec.kind, ObserverKind::DarcyFlux | ObserverKind::Heave),
             ),
         ];
         if let Some((key, ..)) = misplaced.iter().find(|m| m.1 && !m.2) {
