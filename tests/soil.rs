@@ -187,16 +187,27 @@ fn granular_collapse_fails_at_the_rankine_angle_and_comes_to_rest() {
 /// Bui et al.'s measured final surface and undisturbed block (VALIDATION.md section 3) at the
 /// case's dx = 2.5 mm on both backends: surface RMS <= 2 mm and max <= 4 mm at the table's
 /// stations, the 5 mm-deep toe within 0.02 m of 0.395 m, the block's edge within 5 degrees of
-/// 32. The edge holds (28.7 deg); the surface does not: RMS 3.4 mm, max 5.9 mm, 3..5 mm low over
-/// x = 0.04..0.20 and 5..6 mm high at 0.40..0.42, the toe at 0.49 m (docs/validation.md, "Soil").
+/// 32. The edge holds (28.6 deg CPU, 28.7 lavapipe); the surface does not: RMS 3.58 / 3.53 mm,
+/// max 6.73 / 7.23 mm, 4..5.5 mm low over x = 0.04..0.18 and 3..7 mm high at 0.38..0.44, the toe
+/// at 0.506 / 0.476 m (docs/validation.md, "Soil").
 /// `cargo test --release --test soil -- --ignored` (about a minute a backend on 2 cores).
 #[test]
-#[ignore = "surface RMS 3.4 mm, max 5.9 mm, toe 0.49 m against 2 mm, 4 mm, 0.395 +- 0.02 m"]
+#[ignore = "surface RMS 3.6 mm, max 6.7..7.2 mm, toe 0.48..0.51 m against 2 mm, 4 mm, 0.395 +- 0.02 m"]
 fn granular_collapse_matches_the_measured_surface() {
     let scene = common::case_with("granular_collapse", |_| {});
-    for backend in common::backends() {
-        let s = deposit(&scene, backend);
-        eprintln!("{backend:?}: {s:?}");
+    let deposits: Vec<_> = (common::backends().into_iter())
+        .map(|backend| (backend, deposit(&scene, backend)))
+        .collect();
+    for (backend, s) in &deposits {
+        eprintln!(
+            "{backend:?}: surface RMS {:.2} mm, max {:.2} mm, toe {:.3} m, block edge {:.1} deg",
+            1e3 * s.surface.rms,
+            1e3 * s.surface.max,
+            s.toe,
+            s.edge
+        );
+    }
+    for (backend, s) in &deposits {
         let e = &s.surface;
         assert!(
             e.rms <= 0.002 && e.max <= 0.004,
@@ -219,8 +230,6 @@ fn granular_collapse_matches_the_measured_surface() {
 
 /// The final deposit against Bui et al.'s: surface error at the stations, the 5 mm-deep toe and
 /// the undisturbed block's edge (plastic strain below 0.01).
-#[derive(Debug)]
-#[allow(dead_code)] // printed
 struct Deposit {
     surface: SurfaceError,
     toe: f64,
