@@ -28,6 +28,17 @@ pub fn evaluate(obs: &Observer, scene: &Scene, state: &Snapshot, out: &mut Vec<f
             Some(soil) => block_edge(scene, particles, soil, *slot, *threshold),
             None => f64::NAN,
         }),
+        Observer::Probe {
+            quantity: Quantity::Stress(k),
+            point,
+            slot,
+            ..
+        } => out.push(match state.records::<Soil>() {
+            Some(soil) => interpolate(scene, particles, *slot, *point, |i, _| {
+                soil[i].stress[*k] as f64
+            }),
+            None => f64::NAN,
+        }),
         _ => out.push(value(obs, scene, particles)),
     }
 }
@@ -253,27 +264,41 @@ pub fn probe(
     q: Quantity,
     point: [f64; 2],
 ) -> f64 {
+    interpolate(scene, particles, slot, point, |_, p| match q {
+        Quantity::Pressure => p.p as f64,
+        Quantity::Density => p.rho as f64,
+        Quantity::Vx => p.vel[0] as f64,
+        Quantity::Vy => p.vel[1] as f64,
+        Quantity::Speed => speed2(p).sqrt(),
+        // Read from the soil records by `evaluate`.
+        Quantity::Stress(_) => f64::NAN,
+    })
+}
+
+/// Shepard interpolation at a point of `value(index, particle)` over the moving particles (of
+/// material `slot`, if given); NaN where none is near.
+fn interpolate(
+    scene: &Scene,
+    particles: &[Particle],
+    slot: Option<u32>,
+    point: [f64; 2],
+    value: impl Fn(usize, &Particle) -> f64,
+) -> f64 {
     let h = scene.h as f32;
     let kind = scene.kernel.id();
     let norm = kernel_norm(h, kind);
     let mut sum = 0.0f64;
     let mut weight = 0.0f64;
-    let chosen = |p: &&Particle| is_moving(p.phase) && slot.is_none_or(|s| p.phase == s);
-    for p in particles.iter().filter(chosen) {
+    let chosen =
+        |(_, p): &(usize, &Particle)| is_moving(p.phase) && slot.is_none_or(|s| p.phase == s);
+    for (i, p) in particles.iter().enumerate().filter(chosen) {
         let d = [p.pos[0] - point[0] as f32, p.pos[1] - point[1] as f32];
         let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
         if r >= 2.0 * h {
             continue;
         }
         let w = (kernel_w(r, h, norm, kind) * p.mass / p.rho) as f64;
-        let v = match q {
-            Quantity::Pressure => p.p as f64,
-            Quantity::Density => p.rho as f64,
-            Quantity::Vx => p.vel[0] as f64,
-            Quantity::Vy => p.vel[1] as f64,
-            Quantity::Speed => speed2(p).sqrt(),
-        };
-        sum += w * v;
+        sum += w * value(i, p);
         weight += w;
     }
     if weight > 0.0 { sum / weight } else { f64::NAN }

@@ -222,6 +222,10 @@ fn bad_saturated_soil_parameters_are_named_with_their_values() {
         })
     });
     assert_mentions(&msg, &["observers[0].y", "heave"]);
+    let msg = error_in("submerged_layer", |v| {
+        v["observers"][0]["quantity"] = serde_json::json!("sxx")
+    });
+    assert_mentions(&msg, &["observers[0].quantity", "sxx", "soil material"]);
 }
 
 #[test]

@@ -5,7 +5,7 @@ mod common;
 use sph3::buffers::Buf;
 use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
-use sph3::observe::{darcy_flux, heave, surface_height};
+use sph3::observe::{darcy_flux, evaluate, heave, surface_height};
 use sph3::schedule::pass;
 use sph3::state::{Particle, SOIL, Soil, WATER};
 use sph3::{Scene, Simulation};
@@ -196,6 +196,13 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
             .collect();
         let (s_rms, s_max, s_n) = rms_max(&stress);
         let (p_rms, p_max, p_n) = rms_max(&pore);
+        // The case's probe of the skeleton's sigma_yy at 0.15 m depth, from the soil records.
+        let probe = (scene.observers.iter())
+            .find(|o| o.name() == "syy:sand@0.2,0.05")
+            .expect("the case's stress probe");
+        let mut values = Vec::new();
+        evaluate(probe, &scene, &state, &mut values);
+        let probe_err = (values[0] + gamma_b * (depth - 0.05)) / (gamma_b * depth);
         let moved = surface_height(&scene, ps, SOIL, 0.2) - surface0;
         let top_speed = (ps.iter())
             .filter(|p| p.phase == SOIL || p.phase == WATER)
@@ -204,12 +211,18 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
         eprintln!(
             "{backend:?}: sigma'_yy against gamma' depth RMS {:.2} %, max {:.2} % of gamma' D \
              ({s_n} particles); pore pressure RMS {:.2} %, max {:.2} % of rho_w g H_w ({p_n}); \
-             surface moved {:+.2} dx; max speed {top_speed:.2e} m/s",
+             surface moved {:+.2} dx; max speed {top_speed:.2e} m/s; the syy probe off by \
+             {:+.2} %",
             100.0 * s_rms,
             100.0 * s_max,
             100.0 * p_rms,
             100.0 * p_max,
-            moved / scene.dx
+            moved / scene.dx,
+            100.0 * probe_err
+        );
+        assert!(
+            probe_err.abs() <= 0.02,
+            "{backend:?}: the syy probe off by {probe_err:.3}"
         );
         assert!(
             s_n > 100 && p_n > 100,

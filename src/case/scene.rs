@@ -110,6 +110,8 @@ pub enum Quantity {
     Vx,
     Vy,
     Speed,
+    /// A soil's (effective) stress component, Pa, tension positive: xx, yy or xy (0, 1, 2).
+    Stress(usize),
 }
 
 impl Quantity {
@@ -120,6 +122,9 @@ impl Quantity {
             "vx" => Quantity::Vx,
             "vy" => Quantity::Vy,
             "speed" => Quantity::Speed,
+            "sxx" => Quantity::Stress(0),
+            "syy" => Quantity::Stress(1),
+            "sxy" => Quantity::Stress(2),
             _ => return None,
         })
     }
@@ -208,9 +213,16 @@ impl Observer {
         }
     }
 
-    /// Whether it reads the per-phase records (plastic strain) besides the particles.
+    /// Whether it reads the per-phase records (plastic strain, stresses) besides the particles.
     pub fn needs_records(&self) -> bool {
-        matches!(self, Observer::BlockEdge { .. })
+        matches!(
+            self,
+            Observer::BlockEdge { .. }
+                | Observer::Probe {
+                    quantity: Quantity::Stress(_),
+                    ..
+                }
+        )
     }
 }
 

@@ -656,9 +656,23 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 let quantity = Quantity::parse(q).ok_or_else(|| {
                     (
                         format!("{field}.quantity"),
-                        format!("unknown quantity `{q}` (one of p, rho, vx, vy, speed)"),
+                        format!(
+                            "unknown quantity `{q}` (one of p, rho, vx, vy, speed; of a soil \
+                             sxx, syy, sxy)"
+                        ),
                     )
                 })?;
+                let soil_probe = (spec.material.as_ref())
+                    .and_then(|m| slot_of(materials, m))
+                    .is_some_and(|slot| slot == state::SOIL);
+                if matches!(quantity, Quantity::Stress(_)) && !soil_probe {
+                    return fail(
+                        format!("{field}.quantity"),
+                        format!(
+                            "`{q}` is a soil's effective stress: give the probe a soil material"
+                        ),
+                    );
+                }
                 if spec.name.is_some() {
                     return fail(
                         format!("{field}.name"),
