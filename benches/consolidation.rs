@@ -30,27 +30,27 @@ const NU: f64 = 0.3;
 /// Depth of the pore-pressure probe, as a fraction of the layer.
 const PROBE: f64 = 0.9;
 
+/// The terms of Terzaghi's series for an initial excess growing linearly with depth to 1 at the
+/// floor: (M, A_m), M = (2m + 1) pi / 2, A_m = 2 int_0^1 zeta sin(M zeta) d zeta.
+fn terms() -> impl Iterator<Item = (f64, f64)> {
+    (0..400).map(|m| {
+        let mm = (2 * m + 1) as f64 * PI / 2.0;
+        (mm, 2.0 * (mm.sin() - mm * mm.cos()) / (mm * mm))
+    })
+}
+
 /// Terzaghi's excess pore pressure at relative depth `zeta` (0 at the drained top, 1 at the
-/// impermeable floor) at time factor `t`, for an initial excess growing linearly with depth to
-/// 1 at the floor: sum over m of A_m sin(M zeta) exp(-M^2 t), M = (2m + 1) pi / 2.
+/// impermeable floor) at time factor `t`: sum of A_m sin(M zeta) exp(-M^2 t).
 fn terzaghi(zeta: f64, t: f64) -> f64 {
-    (0..400)
-        .map(|m| {
-            let mm = (2 * m + 1) as f64 * PI / 2.0;
-            let a = 2.0 * (mm.sin() - mm * mm.cos()) / (mm * mm);
-            a * (mm * zeta).sin() * (-mm * mm * t).exp()
-        })
+    terms()
+        .map(|(mm, a)| a * (mm * zeta).sin() * (-mm * mm * t).exp())
         .sum()
 }
 
 /// Terzaghi's mean excess over the layer, relative to its initial mean (1/2).
 fn terzaghi_mean(t: f64) -> f64 {
-    (0..400)
-        .map(|m| {
-            let mm = (2 * m + 1) as f64 * PI / 2.0;
-            let a = 2.0 * (mm.sin() - mm * mm.cos()) / (mm * mm);
-            a / mm * (-mm * mm * t).exp()
-        })
+    terms()
+        .map(|(mm, a)| a / mm * (-mm * mm * t).exp())
         .sum::<f64>()
         / 0.5
 }

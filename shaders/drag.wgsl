@@ -37,6 +37,10 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
     }
     let pi = particles[i];
     let other = partner(pi.phase);
+    if (other == NO_PARTNER) {
+        drag_rate[i] = 0.0;
+        return;
+    }
     let sup = support();
     var partners = 0.0;
     let c = cell_coords(pi.pos);
@@ -44,15 +48,9 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let pj = particles[sorted[k]];
-            if (pj.phase != other) {
-                continue;
+            if (pj.phase == other) {
+                partners += volume_weight(pi.pos, pj, sup);
             }
-            let r = pi.pos - pj.pos;
-            let r2 = dot(r, r);
-            if (r2 >= sup.support2) {
-                continue;
-            }
-            partners += pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
         }
     }
     // beta_i = sum_j C W_ij V_i V_j / m_i = C sum_j V_j W_ij / rho_i.
@@ -80,12 +78,7 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             if (pj.phase != other) {
                 continue;
             }
-            let r = pi.pos - pj.pos;
-            let r2 = dot(r, r);
-            if (r2 >= sup.support2) {
-                continue;
-            }
-            let vol_w = pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
+            let vol_w = volume_weight(pi.pos, pj, sup);
             sum += vol_w / (1.0 + dt * (beta_i + drag_rate[j])) * (pj.vel - pi.vel);
         }
     }

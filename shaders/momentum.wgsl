@@ -1,9 +1,9 @@
 // Momentum (the paper's Eq. 6): `momentum` for water and air with sigma = -p I, Monaghan's
 // artificial viscosity between fluid particles and the laminar (Morris) viscosity of the
 // material, `soil_momentum` for soil with its full stress tensor plus the artificial stress,
-// each over its own particles; a saturated soil adds its buoyancy. Walls contribute their extrapolated pressure or stress; no-slip
-// walls carry the fluid's laminar viscosity, free-slip walls no viscous share. Mass-proportional
-// damping where a material asks.
+// each over its own particles; a saturated soil adds its buoyancy. Walls contribute their
+// extrapolated pressure or stress; no-slip walls carry the fluid's laminar viscosity, free-slip
+// walls no viscous share. Mass-proportional damping where a material asks.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(3) var<uniform> dispatch: Dispatch;
@@ -92,19 +92,10 @@ fn soil_buoyancy(pi: Particle) -> vec2<f32> {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let pj = particles[sorted[k]];
-            if (pj.phase != WATER && pj.phase != SOIL) {
-                continue;
-            }
-            let r = pi.pos - pj.pos;
-            let r2 = dot(r, r);
-            if (r2 >= sup.support2) {
-                continue;
-            }
-            let vol_w = pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
             if (pj.phase == WATER) {
-                water += vol_w;
-            } else {
-                own += vol_w;
+                water += volume_weight(pi.pos, pj, sup);
+            } else if (pj.phase == SOIL) {
+                own += volume_weight(pi.pos, pj, sup);
             }
         }
     }

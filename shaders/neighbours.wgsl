@@ -35,3 +35,14 @@ fn support() -> Support {
     let inv_h = 1.0 / h;
     return Support(h, 4.0 * h * h, 0.01 * h * h, inv_h, params.kernel_norm * inv_h);
 }
+
+// V_j W_ij of neighbour pj at pi_pos: its volume times the kernel, 0 past the support. Twin:
+// `kernel::volume_weight`.
+fn volume_weight(pi_pos: vec2<f32>, pj: Particle, sup: Support) -> f32 {
+    let r = pi_pos - pj.pos;
+    let r2 = dot(r, r);
+    if (r2 >= sup.support2) {
+        return 0.0;
+    }
+    return pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
+}

@@ -86,12 +86,18 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
 /// An observer's span, or the material's extent in x at t = 0.
 fn span_of(scene: &Scene, slot: u32, span: Option<[f64; 2]>) -> [f64; 2] {
     span.unwrap_or_else(|| {
-        let xs = scene.particles.iter().filter(|p| p.phase == slot);
-        let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.pos[0] as f64), hi.max(p.pos[0] as f64))
-        });
+        let (lo, hi) = x_extent(&scene.particles, slot);
         [lo - 0.5 * scene.dx, hi + 0.5 * scene.dx]
     })
+}
+
+/// Smallest and largest x of a material's particle centres (lo > hi where it has none).
+fn x_extent(particles: &[Particle], slot: u32) -> (f64, f64) {
+    (particles.iter().filter(|p| p.phase == slot))
+        .map(|p| p.pos[0] as f64)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
 }
 
 /// Stations dx apart across a span, at the centres of its dx-wide pieces.
@@ -142,13 +148,7 @@ pub fn surface_height(scene: &Scene, particles: &[Particle], slot: u32, x: f64) 
 /// Where a deposit's depth falls below `depth` for good, m: the largest x, on a dx / 2 grid
 /// from the first particle of the material, whose surface height is at least `depth`.
 pub fn toe(scene: &Scene, particles: &[Particle], slot: u32, depth: f64) -> f64 {
-    let xs = particles
-        .iter()
-        .filter(|p| p.phase == slot)
-        .map(|p| p.pos[0] as f64);
-    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-        (lo.min(x), hi.max(x))
-    });
+    let (lo, hi) = x_extent(particles, slot);
     if lo > hi {
         return f64::NAN;
     }

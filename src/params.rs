@@ -41,7 +41,7 @@ pub fn params_for(scene: &Scene) -> Params {
             if let (Some(seepage), Some(water)) = (s.seepage, &scene.materials[WATER as usize]) {
                 let g = scene.gravity[0].hypot(scene.gravity[1]);
                 mp.drag = seepage.drag(water.rho0, g) as f32;
-                mp.buoyancy = (water.rho0 / seepage.grain_density) as f32;
+                mp.buoyancy = seepage.buoyancy(water.rho0) as f32;
             }
             mp.bulk = s.bulk as f32;
             mp.shear = s.shear as f32;

@@ -168,7 +168,8 @@ fn walls(
 
 /// Appends the bodies' particles in case order to `out`: density and pressure hydrostatic
 /// below a `hydrostatic` water body's top, a soil's (effective) stress as its material's
-/// `initial_stress` asks. Returns the initial stress of each (zero for fluids), where `soil` asks for them.
+/// `initial_stress` asks. Returns the initial stress of each (zero for fluids), where `soil`
+/// asks for them.
 fn bodies(
     case: &CaseFile,
     dx: f64,
@@ -195,7 +196,7 @@ fn bodies(
         // submerged, its effective stress from the buoyant density (1 - n) (rho_s - rho_w).
         let water = materials[state::WATER as usize].as_ref();
         let weight_density = match (mat.soil.and_then(|m| m.seepage), water) {
-            (Some(s), Some(w)) => mat.rho0 * (1.0 - w.rho0 / s.grain_density),
+            (Some(s), Some(w)) => mat.rho0 * (1.0 - s.buoyancy(w.rho0)),
             _ => mat.rho0,
         };
         let top = region.bounds().1[1];

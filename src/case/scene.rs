@@ -66,6 +66,11 @@ impl Seepage {
     pub fn drag(&self, rho_w: f64, g: f64) -> f64 {
         rho_w * g / self.conductivity
     }
+
+    /// rho_w / rho_s: the share of its weight a submerged skeleton loses to buoyancy.
+    pub fn buoyancy(&self, rho_w: f64) -> f64 {
+        rho_w / self.grain_density
+    }
 }
 
 impl SoilModel {

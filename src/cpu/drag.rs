@@ -3,7 +3,7 @@
 use rayon::prelude::*;
 
 use super::{State, simd};
-use crate::kernel::{Support, for_neighbours, kernel_w};
+use crate::kernel::{Support, for_neighbours, volume_weight};
 use crate::state::{SOIL, WATER};
 
 /// The partner phase of a drag pair: water for soil, soil for water.
@@ -28,20 +28,14 @@ pub fn drag_coefficient(s: &mut State) {
     let span = b.dispatch.range();
     let rates = simd::par_map(span.clone(), |i| {
         let pi = src[i];
-        let other = partner(pi.phase);
+        let Some(other) = partner(pi.phase) else {
+            return 0.0;
+        };
         let mut partners = 0.0f32;
         for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-            let pj = src[j];
-            if Some(pj.phase) != other {
-                return;
+            if src[j].phase == other {
+                partners += volume_weight(pi.pos, &src[j], &sup, params);
             }
-            let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-            let r2 = r[0] * r[0] + r[1] * r[1];
-            if r2 >= sup.support2 {
-                return;
-            }
-            partners +=
-                pj.mass / pj.rho * kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel);
         });
         c * partners / pi.rho
     });
@@ -71,14 +65,7 @@ pub fn drag(s: &mut State) {
             if pj.phase != other {
                 return;
             }
-            let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-            let r2 = r[0] * r[0] + r[1] * r[1];
-            if r2 >= sup.support2 {
-                return;
-            }
-            let vol_w =
-                pj.mass / pj.rho * kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel);
-            let f = vol_w / (1.0 + dt * (rate[i] + rate[j]));
+            let f = volume_weight(pi.pos, &pj, &sup, params) / (1.0 + dt * (rate[i] + rate[j]));
             sum[0] += f * (pj.vel[0] - pi.vel[0]);
             sum[1] += f * (pj.vel[1] - pi.vel[1]);
         });

@@ -6,7 +6,9 @@ use super::lanes::{
     Fields, GROUP, Inputs, LANES, LaneLoop, for_cell_chunks, lane_pass, lane_sum, lanes,
 };
 use super::{State, simd};
-use crate::kernel::{Support, dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w};
+use crate::kernel::{
+    Support, dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w, volume_weight,
+};
 use crate::state::{Params, Particle, SOIL, Soil, WALL_FREE_SLIP, WATER, is_moving, is_wall};
 
 /// Exponent n of the artificial stress's f^n, f = W(r) / W(dx) (Bui et al. 2008).
@@ -112,21 +114,11 @@ fn soil_buoyancy(
     let sup = Support::of(params);
     let (mut water, mut own) = (0.0f32, 0.0f32);
     for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-        let pj = particles[j];
-        if pj.phase != WATER && pj.phase != SOIL {
-            return;
-        }
-        let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-        let r2 = dot(r, r);
-        if r2 >= sup.support2 {
-            return;
-        }
-        let vol_w =
-            pj.mass / pj.rho * kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel);
+        let pj = &particles[j];
         if pj.phase == WATER {
-            water += vol_w;
-        } else {
-            own += vol_w;
+            water += volume_weight(pi.pos, pj, &sup, params);
+        } else if pj.phase == SOIL {
+            own += volume_weight(pi.pos, pj, &sup, params);
         }
     });
     let b = params.materials[SOIL as usize].buoyancy * (water / own).min(1.0);
