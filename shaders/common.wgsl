@@ -40,6 +40,13 @@ struct Rate {
     _pad: f32,
 }
 
+// What f32 could not take of a step's position and density update (`drift`).
+struct Carry {
+    pos: vec2<f32>,
+    rho: f32,
+    _pad: f32,
+}
+
 struct MaterialParams {
     rho0: f32,
     c0: f32,

@@ -1,5 +1,6 @@
 // Density: the continuity rate (with hydrostatically corrected delta-SPH diffusion, so a tank at
-// rest does not drift), evaluated with the kicked velocities v(n+1/2) so density and velocity
+// rest does not drift; it is off between pore-water pairs, where it would add a diffusive flux
+// of its own to Darcy's: delta h c0 g / (c0^2 k) = 2.5x it for Toyoura sand), evaluated with the kicked velocities v(n+1/2) so density and velocity
 // advance symplectically; and the paper's Eq. (5), a per-material Shepard-normalised summation
 // (each neighbour's density carried to r_i along the hydrostatic gradient, so one-sided sums at
 // walls and the surface stay unbiased) applied every `filter_interval` steps, which
@@ -14,6 +15,13 @@
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(5) var<storage, read_write> rates: array<Rate>;
 @group(0) @binding(13) var<storage, read_write> rho_scratch: array<f32>;
+@group(0) @binding(16) var<storage, read_write> drag_rate: array<f32>;
+
+// Pore water: a water particle with soil around it (a drag rate this step); only in scenes whose
+// soil and water exchange drag, where `drag_rate` holds every particle.
+fn is_pore(j: u32) -> bool {
+    return params.materials[SOIL].drag > 0.0 && drag_rate[j] > 0.0;
+}
 
 @compute @workgroup_size(WG)
 fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -29,6 +37,7 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     let sup = support();
     let delta_coef = 2.0 * mat.delta * sup.h * mat.c0;
     let hydro_coef = hydrostatic_coef(mat);
+    let pore_i = is_pore(i);
     var drho = 0.0;
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
@@ -58,7 +67,7 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
                 vj = vec2<f32>(0.0);
             }
             drho += pi.rho * vol_j * (s * dot(pi.vel - vj, r));
-            if (!wall_j && mat.delta > 0.0) {
+            if (!wall_j && mat.delta > 0.0 && !pore_i && !is_pore(j)) {
                 // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
                 // rho_j)^5 so that its division joins the one by r^2 + eps.
                 let s5 = pow5(pi.rho + pj.rho);

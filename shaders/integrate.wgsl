@@ -1,9 +1,10 @@
 // Leap-frog (kick-drift) with the step the GPU chose: `kick` sets v(n+1/2) = v(n-1/2) + a dt
 // before the continuity pass; `drift` then moves x += v(n+1/2) dt, rho += drho dt and updates
 // the pressure from the equation of state (soil: the mean pressure of its stress, which the
-// soil pass has already advanced). Both run over the moving particles; walls do not move. The position update is compensated
-// (Fast2Sum): `pos_carry` keeps what f32 positions could not take of a step's displacement and
-// adds it to the next, so slow quasi-static motions below their resolution still accumulate. A
+// soil pass has already advanced). Both run over the moving particles; walls do not move. The
+// position and density updates are compensated (Fast2Sum): `carry` keeps what f32 could not
+// take of a step's displacement and density change and adds it to the next, so slow
+// quasi-static motions and drainage below their resolution still accumulate. A
 // particle that leaves the domain (an open side) is removed: phase REMOVED, at rest.
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -12,7 +13,7 @@
 @group(0) @binding(4) var<storage, read_write> particles: array<Particle>;
 @group(0) @binding(5) var<storage, read> rates: array<Rate>;
 @group(0) @binding(6) var<storage, read> soil: array<Soil>;
-@group(0) @binding(7) var<storage, read_write> pos_carry: array<vec2<f32>>;
+@group(0) @binding(7) var<storage, read_write> carry: array<Carry>;
 
 @compute @workgroup_size(WG)
 fn kick(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -38,10 +39,11 @@ fn drift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
     if (!is_moving(p.phase)) {
         return;
     }
-    let d = p.vel * dt + pos_carry[i];
+    var c = carry[i];
+    let d = p.vel * dt + c.pos;
     // The XOR with a runtime zero hides from the compiler that x - pos is d.
     let x = bitcast<vec2<f32>>(bitcast<vec2<u32>>(p.pos + d) ^ vec2<u32>(params.opaque_zero));
-    pos_carry[i] = d - (x - p.pos);
+    c.pos = d - (x - p.pos);
     p.pos = x;
     // Out through an open side: removed (the health check counts it). Through a closed side
     // (a wall along it) it stays, and the health check stops the run.
@@ -53,9 +55,14 @@ fn drift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
         p.phase = REMOVED;
         p.vel = vec2<f32>(0.0);
         particles[i] = p;
+        carry[i] = c;
         return;
     }
-    p.rho = p.rho + rates[i].drho * dt;
+    let dr = rates[i].drho * dt + c.rho;
+    let rho = bitcast<f32>(bitcast<u32>(p.rho + dr) ^ params.opaque_zero);
+    c.rho = dr - (rho - p.rho);
+    p.rho = rho;
+    carry[i] = c;
     if (p.phase == SOIL) {
         let s = soil[i].stress;
         p.p = -(s.x + s.y + s.w) / 3.0;

@@ -8,7 +8,7 @@ use std::mem::size_of;
 use bytemuck::Zeroable;
 
 use crate::records::RecordKind;
-use crate::state::{Control, Dispatch, Health, Params, Particle, Rate, Soil};
+use crate::state::{Carry, Control, Dispatch, Health, Params, Particle, Rate, Soil};
 
 /// How many elements a buffer holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,8 +148,8 @@ buffers! {
         Rates rates: [Rate] = Count::Particles;
         /// Soil stress records (walls: the stress and velocity mirrored from the soil).
         Soil soil: [Soil] = Count::Records(RecordKind::Soil);
-        /// The part of each step's displacement the f32 positions could not take (`drift`).
-        PosCarry pos_carry: [[f32; 2]] = Count::Particles;
+        /// The part of each step's displacement and density change f32 could not take (`drift`).
+        Carry carry: [Carry] = Count::Particles;
         /// The cell of each particle, from `count_cells`.
         ParticleCell particle_cell: [u32] = Count::Particles;
         /// Particles per cell.

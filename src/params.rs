@@ -38,7 +38,10 @@ pub fn params_for(scene: &Scene) -> Params {
             ..placeholder
         };
         if let Some(s) = &m.soil {
-            if let (Some(seepage), Some(water)) = (s.seepage, &scene.materials[WATER as usize]) {
+            // Drag and buoyancy only where the drag passes run: `continuity` reads `drag_rate`
+            // when the drag coefficient is set.
+            let water = scene.material(WATER).filter(|_| scene.drag());
+            if let (Some(seepage), Some(water)) = (s.seepage, water) {
                 let g = scene.gravity[0].hypot(scene.gravity[1]);
                 mp.drag = seepage.drag(water.rho0, g) as f32;
                 mp.buoyancy = seepage.buoyancy(water.rho0) as f32;

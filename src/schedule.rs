@@ -247,7 +247,7 @@ pub static STEP: &[PassDef] = &[
         shader: "density",
         over: Over::Moving,
         binds: &[
-            Params, Control, Particles, Rates, CellCount, CellStart, Sorted,
+            Params, Control, Particles, Rates, CellCount, CellStart, Sorted, DragRate,
         ],
         twin: cpu::density::continuity,
         when: always,
@@ -256,7 +256,7 @@ pub static STEP: &[PassDef] = &[
         name: "drift",
         shader: "integrate",
         over: Over::Moving,
-        binds: &[Params, Control, Particles, Rates, Soil, PosCarry],
+        binds: &[Params, Control, Particles, Rates, Soil, Carry],
         twin: cpu::integrate::drift,
         when: always,
     },

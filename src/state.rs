@@ -77,6 +77,18 @@ pub struct Rate {
     pub _pad: f32,
 }
 
+/// What f32 could not take of a step's update in `drift` (Fast2Sum), added to the next: so a
+/// slow quasi-static motion or compression below the resolution per step still accumulates
+/// (pore water drains at d rho / dt ~ 0.1 kg/m^3/s, a thousandth of rho's ULP per step). 16
+/// bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Carry {
+    pub pos: [f32; 2],
+    pub rho: f32,
+    pub _pad: f32,
+}
+
 /// Constants of one material slot. 64 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]

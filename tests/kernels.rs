@@ -8,7 +8,7 @@ use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
 use sph3::kernel::eos_pressure;
 use sph3::schedule::{PassDef, pass};
-use sph3::state::{Health, Particle, REMOVED, Rate, SOIL, Soil, is_wall};
+use sph3::state::{Carry, Health, Particle, REMOVED, Rate, SOIL, Soil, is_wall};
 
 const HASH: [&str; 5] = [
     "clear_cells",
@@ -413,18 +413,22 @@ fn kick_and_drift_match() {
         let Some((cpu, gpu)) = both(pass, |c| {
             // A carried remainder from earlier steps, as a run leaves it.
             let mut rng = common::Lcg(3);
-            for carry in c.state.buf.pos_carry.iter_mut() {
-                *carry = [1e-9 * rng.next(), 1e-9 * rng.next()];
+            for carry in c.state.buf.carry.iter_mut() {
+                carry.pos = [1e-9 * rng.next(), 1e-9 * rng.next()];
+                carry.rho = 1e-5 * rng.next();
             }
         }) else {
             return;
         };
-        let g = gpu.read::<[f32; 2]>(Buf::PosCarry).unwrap();
-        let (g, c): (Vec<f32>, Vec<f32>) = (g.concat(), cpu.state.buf.pos_carry.concat());
+        let flat = |c: &[Carry]| -> Vec<f32> {
+            c.iter().flat_map(|c| [c.pos[0], c.pos[1], c.rho]).collect()
+        };
+        let g = flat(&gpu.read::<Carry>(Buf::Carry).unwrap());
+        let c = flat(&cpu.state.buf.carry);
         // Rounding residues, compared loosely; a compiler that folded the compensation
         // d - ((x + d) - x) to zero would leave none on the GPU (lavapipe did, before
         // `Params::opaque_zero`).
-        assert_close(&format!("{} pos_carry", pass.name), &g, &c, 1e-3);
+        assert_close(&format!("{} carry", pass.name), &g, &c, 1e-3);
         assert!(g.iter().filter(|v| **v != 0.0).count() > g.len() / 2);
         let g = gpu.read::<Particle>(Buf::Particles).unwrap();
         assert_close(

@@ -10,8 +10,8 @@ use sph3::buffers::{Access, Buf};
 use sph3::gpu::shaders;
 use sph3::schedule::{self, Over};
 use sph3::state::{
-    self, Control, Dispatch, Health, KERNEL_WENDLAND_C2, MaterialParams, Params, Particle, Rate,
-    Soil, WALL_FREE_SLIP, WALL_NO_SLIP,
+    self, Carry, Control, Dispatch, Health, KERNEL_WENDLAND_C2, MaterialParams, Params, Particle,
+    Rate, Soil, WALL_FREE_SLIP, WALL_NO_SLIP,
 };
 
 fn struct_layout(module: &naga::Module, name: &str) -> Option<(u32, Vec<(String, u32)>)> {
@@ -79,6 +79,15 @@ fn shared_structs_match_rust_layout() {
                 ("acc", offset_of!(Rate, acc)),
                 ("drho", offset_of!(Rate, drho)),
                 ("_pad", offset_of!(Rate, _pad)),
+            ],
+        ),
+        (
+            "Carry",
+            size_of::<Carry>(),
+            vec![
+                ("pos", offset_of!(Carry, pos)),
+                ("rho", offset_of!(Carry, rho)),
+                ("_pad", offset_of!(Carry, _pad)),
             ],
         ),
         (

@@ -13,7 +13,8 @@ use crate::kernel::{
 };
 use crate::state::{Control, Params, Particle, SOIL, is_moving, is_wall};
 
-/// Density rate from the kicked velocities, with hydrostatically corrected delta-SPH diffusion.
+/// Density rate from the kicked velocities, with hydrostatically corrected delta-SPH diffusion
+/// (off between pore-water pairs).
 /// Gathers `view` from the particles first, then runs the lane loop of `continuity_rates`.
 pub fn continuity(s: &mut State) {
     if s.buf.control.dt == 0.0 {
@@ -53,6 +54,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
     let Inputs {
         params,
         particles,
+        drag_rate,
         view,
         cell_count,
         cell_start,
@@ -72,7 +74,9 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
         let mat = params.materials[pi.phase as usize];
         pis[q] = pi;
         delta_coef[q] = 2.0 * mat.delta * h * mat.c0;
-        delta_on[q] = mat.delta > 0.0;
+        // Pore water diffuses through Darcy's law, not delta-SPH.
+        let pore_i = drag_rate.len() == particles.len() && drag_rate[ids[q]] > 0.0;
+        delta_on[q] = mat.delta > 0.0 && !pore_i;
         hydro_coef[q] = hydrostatic_coef(&mat);
     }
     // Flux and diffusion in separate lanes: two short add chains instead of one long one.
@@ -89,10 +93,11 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
             let in_row = (end - k0) as u32;
             let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
             let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
-            let (rho, vol, phase) = (
+            let (rho, vol, phase, pore) = (
                 lanes(&view.rho, k0),
                 lanes(&view.vol, k0),
                 lanes(&view.phase, k0),
+                lanes(&view.pore, k0),
             );
             for q in 0..N {
                 let pi = pis[q];
@@ -119,7 +124,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
                     let diffusion =
                         delta_coef[q] * psi_s5 * (-(r2 * s)) / (s5 * (r2 + eps)) * vol[l];
                     flux_sum[q][l] += if pair { flux } else { 0.0 };
-                    let diffuse = pair & !wall_j & delta_on[q];
+                    let diffuse = pair & !wall_j & delta_on[q] & (pore[l] == 0.0);
                     diffusion_sum[q][l] += if diffuse { diffusion } else { 0.0 };
                 }
             }

@@ -1,4 +1,5 @@
-//! CPU twin of `shaders/integrate.wgsl`: leap-frog kick and drift (positions compensated).
+//! CPU twin of `shaders/integrate.wgsl`: leap-frog kick and drift (positions and density
+//! compensated).
 
 use rayon::prelude::*;
 
@@ -28,9 +29,9 @@ pub fn kick(s: &mut State) {
 }
 
 /// x += v dt, rho += drho dt and the pressure from the equation of state (soil: its mean
-/// pressure). The position update is compensated (Fast2Sum): `pos_carry` keeps the part of
-/// each step's displacement that f32 positions could not take, and adds it to the next, so a
-/// slow quasi-static motion below the positions' resolution per step still accumulates. A
+/// pressure). Both updates are compensated (Fast2Sum): `carry` keeps the part of each step's
+/// displacement and density change that f32 could not take, and adds it to the next, so a slow
+/// quasi-static motion or drainage below the resolution per step still accumulates. A
 /// particle that leaves the domain is removed: phase `REMOVED`, at rest.
 pub fn drift(s: &mut State) {
     let b = &mut s.buf;
@@ -44,17 +45,22 @@ pub fn drift(s: &mut State) {
     b.particles[span.clone()]
         .par_iter_mut()
         .zip(b.rates[span.clone()].par_iter())
-        .zip(b.pos_carry[span].par_iter_mut())
+        .zip(b.carry[span].par_iter_mut())
         .enumerate()
         .for_each(|(k, ((p, rate), carry))| {
             if !is_moving(p.phase) {
                 return;
             }
-            for ((pos, v), c) in p.pos.iter_mut().zip(p.vel).zip(carry.iter_mut()) {
-                let d = v * dt + *c;
-                let x = f32::from_bits((*pos + d).to_bits() ^ params.opaque_zero);
-                *c = d - (x - *pos);
-                *pos = x;
+            // The XOR with a runtime zero keeps the GPU twin's compiler from folding the
+            // compensation away; here it is a plain no-op.
+            let add = |v: &mut f32, d: f32, c: &mut f32| {
+                let d = d + *c;
+                let x = f32::from_bits((*v + d).to_bits() ^ params.opaque_zero);
+                *c = d - (x - *v);
+                *v = x;
+            };
+            for k in 0..2 {
+                add(&mut p.pos[k], p.vel[k] * dt, &mut carry.pos[k]);
             }
             // Out through an open side: removed (the health check counts it). Through a closed
             // side (a wall along it) it stays, and the health check stops the run.
@@ -69,7 +75,7 @@ pub fn drift(s: &mut State) {
                 p.vel = [0.0; 2];
                 return;
             }
-            p.rho += rate.drho * dt;
+            add(&mut p.rho, rate.drho * dt, &mut carry.rho);
             p.p = if p.phase == SOIL {
                 soil[start + k].mean_pressure()
             } else {

@@ -44,6 +44,8 @@ pub struct CellView {
     /// Walls: their unit normal into the fluid (`wall_state`); zero for the rest.
     pub nx: Vec<f32>,
     pub ny: Vec<f32>,
+    /// Continuity: 1 for pore water (a drag rate this step, `drag_coefficient`), else 0.
+    pub pore: Vec<f32>,
     pub phase: Vec<u32>,
 }
 
@@ -53,20 +55,20 @@ pub enum Fields {
     /// Momentum: positions, velocities, density, p / rho^2, mass, volume, wall normals and
     /// phase.
     Momentum,
-    /// Continuity: positions, velocities (zero for walls), density, volume and phase.
+    /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and phase.
     Continuity,
 }
 
 /// The view's fields over one range of slots.
 struct FieldsMut<'a> {
-    f32s: [&'a mut [f32]; 10],
+    f32s: [&'a mut [f32]; 11],
     phase: &'a mut [u32],
 }
 
 impl<'a> FieldsMut<'a> {
     fn split_at(self, mid: usize) -> (FieldsMut<'a>, FieldsMut<'a>) {
-        let mut lo: [&'a mut [f32]; 10] = Default::default();
-        let mut hi: [&'a mut [f32]; 10] = Default::default();
+        let mut lo: [&'a mut [f32]; 11] = Default::default();
+        let mut hi: [&'a mut [f32]; 11] = Default::default();
         for (k, v) in self.f32s.into_iter().enumerate() {
             (lo[k], hi[k]) = v.split_at_mut(mid);
         }
@@ -88,25 +90,35 @@ impl<'a> FieldsMut<'a> {
 /// Slots per task of the parallel gather.
 const GATHER_GRAIN: usize = 4096;
 
+/// What the view is gathered from.
+#[derive(Clone, Copy)]
+pub struct Sources<'a> {
+    pub particles: &'a [Particle],
+    /// Walls' normals (`wall_state`).
+    pub rates: &'a [Rate],
+    /// Drag rates: one per particle in scenes with drag, else none.
+    pub drag_rate: &'a [f32],
+}
+
 /// Writes `particles[sorted[k]]` (and, for momentum, a wall's normal from `rates`) into slot k
 /// of `out`, the range split across threads.
-fn gather_range(
-    out: FieldsMut,
-    particles: &[Particle],
-    rates: &[Rate],
-    sorted: &[u32],
-    fields: Fields,
-) {
+fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
     if sorted.len() > GATHER_GRAIN {
         let mid = sorted.len() / 2;
         let (lo, hi) = out.split_at(mid);
         rayon::join(
-            || gather_range(lo, particles, rates, &sorted[..mid], fields),
-            || gather_range(hi, particles, rates, &sorted[mid..], fields),
+            || gather_range(lo, src, &sorted[..mid], fields),
+            || gather_range(hi, src, &sorted[mid..], fields),
         );
         return;
     }
-    let [x, y, vx, vy, rho, p_over_rho2, vol, mass, nx, ny] = out.f32s;
+    let Sources {
+        particles,
+        rates,
+        drag_rate,
+    } = src;
+    let coupled = drag_rate.len() == particles.len();
+    let [x, y, vx, vy, rho, p_over_rho2, vol, mass, nx, ny, pore] = out.f32s;
     for (k, &j) in sorted.iter().enumerate() {
         let p = particles[j as usize];
         (x[k], y[k], vx[k], vy[k], rho[k]) = (p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.rho);
@@ -125,6 +137,11 @@ fn gather_range(
             }
             Fields::Continuity => {
                 vol[k] = p.mass / p.rho;
+                pore[k] = if coupled && drag_rate[j as usize] > 0.0 {
+                    1.0
+                } else {
+                    0.0
+                };
                 // Walls are at rest in the continuity equation.
                 if is_wall(p.phase) {
                     (vx[k], vy[k]) = (0.0, 0.0);
@@ -135,15 +152,8 @@ fn gather_range(
 }
 
 impl CellView {
-    /// Fills `fields` from `particles` (and `rates`, for the walls' normals) in the order of
-    /// `sorted` (the others keep stale values).
-    pub fn gather(
-        &mut self,
-        particles: &[Particle],
-        rates: &[Rate],
-        sorted: &[u32],
-        fields: Fields,
-    ) {
+    /// Fills `fields` from `src` in the order of `sorted` (the others keep stale values).
+    pub fn gather(&mut self, src: Sources, sorted: &[u32], fields: Fields) {
         let n = sorted.len();
         let len = n + LANES;
         if self.phase.len() != len {
@@ -160,6 +170,7 @@ impl CellView {
                 &mut self.mass,
                 &mut self.nx,
                 &mut self.ny,
+                &mut self.pore,
             ] {
                 v.resize(len, 0.0);
             }
@@ -177,10 +188,11 @@ impl CellView {
                 &mut self.mass[..n],
                 &mut self.nx[..n],
                 &mut self.ny[..n],
+                &mut self.pore[..n],
             ],
             phase: &mut self.phase[..n],
         };
-        gather_range(out, particles, rates, sorted, fields);
+        gather_range(out, src, sorted, fields);
     }
 }
 
@@ -285,6 +297,8 @@ pub fn by_cell<T: Send + Copy>(
 pub struct Inputs<'a> {
     pub params: &'a Params,
     pub particles: &'a [Particle],
+    /// One per particle in scenes with drag, else none.
+    pub drag_rate: &'a [f32],
     pub view: &'a CellView,
     pub cell_count: &'a [u32],
     pub cell_start: &'a [u32],
@@ -312,10 +326,16 @@ pub fn lane_pass<L: LaneLoop>(
     write: impl Fn(&mut Rate, L::Out),
 ) {
     let State { buf: b, view } = s;
-    view.gather(&b.particles, &b.rates, &b.sorted, fields);
+    let src = Sources {
+        particles: &b.particles,
+        rates: &b.rates,
+        drag_rate: &b.drag_rate,
+    };
+    view.gather(src, &b.sorted, fields);
     let input = Inputs {
         params: &b.params,
         particles: &b.particles,
+        drag_rate: &b.drag_rate,
         view,
         cell_count: &b.cell_count,
         cell_start: &b.cell_start,

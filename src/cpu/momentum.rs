@@ -209,6 +209,7 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool>(
         view,
         cell_count,
         cell_start,
+        ..
     } = *input;
     let Support {
         h,
