@@ -40,6 +40,16 @@ struct Rate {
     _pad: f32,
 }
 
+// A head zone: its water held at rho_w |g| (level + rate elapsed - y). Twin: state::Head.
+struct Head {
+    min: vec2<f32>,
+    max: vec2<f32>,
+    level: f32,
+    rate: f32,
+    lattice_sum: f32,
+    _pad: f32,
+}
+
 // What f32 could not take of a step's position and density update (`drift`).
 struct Carry {
     pos: vec2<f32>,
@@ -96,7 +106,7 @@ struct Params {
     opaque_zero: u32,
     dt_viscous: f32,
     open_sides: u32,
-    _pad0: u32,
+    n_heads: u32,
     _pad1: u32,
     _pad2: u32,
 }

@@ -2,9 +2,13 @@
 // rho_w per unit volume of the mixture and moves, inside the soil, at the superficial velocity
 // u = q + v_s (its continuity is then the mixture's volume balance), so the drag per unit volume
 // is the seepage force j = gamma_w (u - v_s) / k = gamma_w q / k. A soil particle i and a water
-// particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C V_i V_j W_ij, C = rho_w |g| / k.
-// `drag_coefficient` sums beta_i = sum_j kappa_ij / m_i; `drag` takes the exchange implicitly
-// on the kicked velocities,
+// particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C V_i V_j W_ij / max(M_i, M_j),
+// C = rho_w |g| / k, M the particle's own-layer sum of V W (`own_volume`): 1 inside a layer,
+// less where both layers' supports are cut by a wall, which would otherwise weaken the drag
+// there (by 40 % next to a wall, which let the water seep along walls 28 % faster); the larger
+// of the two keeps it at the surface of one layer inside the other (the soil's surface under
+// water). `drag_coefficient` sums beta_i = sum_j kappa_ij / m_i; `drag` takes the exchange
+// implicitly on the kicked velocities,
 // f_ij = kappa_ij (v_j - v_i) / (1 + dt (beta_i + beta_j)): backward Euler for a uniform
 // mixture and a convex combination of velocities everywhere (stable at any dt), f_ji = -f_ij
 // (the momentum given equals the momentum taken); `commit_drag` adds the increments once every
@@ -19,6 +23,7 @@
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(16) var<storage, read_write> drag_rate: array<f32>;
 @group(0) @binding(17) var<storage, read_write> drag_dv: array<vec2<f32>>;
+@group(0) @binding(19) var<storage, read_write> own_volume: array<f32>;
 
 // No particle has this phase.
 const NO_PARTNER: u32 = 0xffffffffu;
@@ -26,6 +31,36 @@ const NO_PARTNER: u32 = 0xffffffffu;
 // The partner phase of a drag pair: water for soil, soil for water, none otherwise.
 fn partner(phase: u32) -> u32 {
     return select(select(NO_PARTNER, SOIL, phase == WATER), WATER, phase == SOIL);
+}
+
+// 1 / max(M_i, M_j): the pair's share of the drag, corrected where walls cut both layers.
+fn pair_scale(i: u32, j: u32) -> f32 {
+    return 1.0 / max(own_volume[i], own_volume[j]);
+}
+
+@compute @workgroup_size(WG)
+fn own_volume_sum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = dispatch_index(gid, nwg);
+    if (i >= dispatch.end || control.dt == 0.0) {
+        return;
+    }
+    let pi = particles[i];
+    if (partner(pi.phase) == NO_PARTNER) {
+        return;
+    }
+    let sup = support();
+    var own = 0.0;
+    let c = cell_coords(pi.pos);
+    for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
+        let range = neighbour_row(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let pj = particles[sorted[k]];
+            if (pj.phase == pi.phase) {
+                own += volume_weight(pi.pos, pj, sup);
+            }
+        }
+    }
+    own_volume[i] = own;
 }
 
 @compute @workgroup_size(WG)
@@ -47,13 +82,14 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
-            let pj = particles[sorted[k]];
+            let j = sorted[k];
+            let pj = particles[j];
             if (pj.phase == other) {
-                partners += volume_weight(pi.pos, pj, sup);
+                partners += volume_weight(pi.pos, pj, sup) * pair_scale(i, j);
             }
         }
     }
-    // beta_i = sum_j C W_ij V_i V_j / m_i = C sum_j V_j W_ij / rho_i.
+    // beta_i = sum_j kappa_ij / m_i = C sum_j V_j W_ij / max(M_i, M_j) / rho_i.
     drag_rate[i] = params.materials[SOIL].drag * partners / pi.rho;
 }
 
@@ -78,11 +114,11 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             if (pj.phase != other) {
                 continue;
             }
-            let vol_w = volume_weight(pi.pos, pj, sup);
+            let vol_w = volume_weight(pi.pos, pj, sup) * pair_scale(i, j);
             sum += vol_w / (1.0 + dt * (beta_i + drag_rate[j])) * (pj.vel - pi.vel);
         }
     }
-    // dv_i = dt / m_i sum_j kappa_ij (...) = dt C / rho_i sum_j V_j W_ij (...).
+    // dv_i = dt / m_i sum_j kappa_ij (...) = dt C / rho_i sum_j V_j W_ij / max(M_i, M_j) (...).
     drag_dv[i] = sum * (dt * params.materials[SOIL].drag / pi.rho);
 }
 

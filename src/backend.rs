@@ -3,7 +3,7 @@
 use crate::error::Result;
 use crate::profile::PassTiming;
 use crate::snapshot::Snapshot;
-use crate::state::{Health, Particle};
+use crate::state::{Head, Health, Particle};
 
 /// Most steps an advance of `duration` may take before the step is deemed collapsed: a thousand
 /// times the count at the rest CFL limit `dt_bound`.
@@ -32,6 +32,8 @@ pub trait Backend {
     /// exactly on the end of the interval; calls `report` every `REPORT_EVERY` seconds of wall
     /// time while it runs.
     fn advance(&mut self, duration: f64, report: Report) -> Result<()>;
+    /// The head zones' levels for the advances from now on (the `heads` buffer).
+    fn set_heads(&mut self, heads: &[Head]);
     /// Steps taken since the start (a small read-back on the GPU).
     fn steps(&mut self) -> Result<u64>;
     /// A copy of all particles, walls included (a read-back on the GPU).

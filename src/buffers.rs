@@ -8,7 +8,7 @@ use std::mem::size_of;
 use bytemuck::Zeroable;
 
 use crate::records::RecordKind;
-use crate::state::{Carry, Control, Dispatch, Health, Params, Particle, Rate, Soil};
+use crate::state::{Carry, Control, Dispatch, Head, Health, Params, Particle, Rate, Soil};
 
 /// How many elements a buffer holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,6 +25,8 @@ pub enum Count {
     Records(RecordKind),
     /// One per particle in a scene whose soil and water exchange drag, else a single one.
     Coupled,
+    /// One per head zone (at least one).
+    Heads,
 }
 
 /// How a kernel file declares a binding.
@@ -45,6 +47,8 @@ pub struct Sizes {
     pub records: Vec<RecordKind>,
     /// Whether its soil and water exchange drag (`Scene::drag`).
     pub coupled: bool,
+    /// Head zones.
+    pub heads: usize,
 }
 
 impl Sizes {
@@ -59,6 +63,7 @@ impl Sizes {
             Count::Records(_) => 1,
             Count::Coupled if self.coupled => self.particles,
             Count::Coupled => 1,
+            Count::Heads => self.heads,
         }
         .max(1)
     }
@@ -170,6 +175,10 @@ buffers! {
         DragRate drag_rate: [f32] = Count::Coupled;
         /// The velocity each soil and water particle takes from the drag in a step.
         DragDv drag_dv: [[f32; 2]] = Count::Coupled;
+        /// The head zones with their levels over the current advance (written by the host).
+        Heads heads: [Head] = Count::Heads;
+        /// Each soil and water particle's own-layer sum of V W (`own_volume_sum`).
+        OwnVolume own_volume: [f32] = Count::Coupled;
     }
 }
 

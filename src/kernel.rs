@@ -72,6 +72,21 @@ pub fn kernel_norm(h: f32, kind: u32) -> f32 {
     c / (std::f32::consts::PI * h * h)
 }
 
+/// dx^2 sum_j W(r_ij) over a square lattice of spacing `dx` around one of its sites (itself
+/// included): the kernel sum's value on the filled lattice, near but not exactly 1.
+pub fn lattice_sum(dx: f32, h: f32, kind: u32) -> f32 {
+    let norm = kernel_norm(h, kind);
+    let reach = (2.0 * h / dx).ceil() as i32;
+    let mut sum = 0.0f64;
+    for a in -reach..=reach {
+        for b in -reach..=reach {
+            let r = dx * ((a * a + b * b) as f32).sqrt();
+            sum += kernel_w(r, h, norm, kind) as f64;
+        }
+    }
+    (sum * (dx * dx) as f64) as f32
+}
+
 /// Tait equation of state, gamma = 7.
 #[inline]
 pub fn eos_pressure(rho: f32, m: &MaterialParams) -> f32 {

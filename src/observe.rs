@@ -1,6 +1,6 @@
 //! Observers evaluated on a snapshot: front position, surface height and profile, point probes,
 //! energies, speed, the edge of a soil block that has not yielded, the seepage flux through a
-//! line and the heave of a soil's surface.
+//! line, the hydraulic gradient between two lines and the heave of a soil's surface.
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
 
@@ -77,6 +77,12 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
         Observer::Heave { slot, span, .. } => {
             heave(scene, particles, *slot, span_of(scene, *slot, *span))
         }
+        Observer::Gradient {
+            slot,
+            between,
+            span,
+            ..
+        } => gradient(scene, particles, *between, span_of(scene, *slot, *span)),
         Observer::SurfaceProfile { .. } | Observer::BlockEdge { .. } => {
             unreachable!("several columns or records: evaluated by `evaluate`")
         }
@@ -121,6 +127,21 @@ pub fn darcy_flux(scene: &Scene, particles: &[Particle], soil: u32, y: f64, span
         }
     }
     if n > 0 { sum / n as f64 } else { f64::NAN }
+}
+
+/// Mean hydraulic gradient between the heights `[y0, y1]` across `span`, from the water's
+/// pressures: (h(y0) - h(y1)) / (y1 - y0), h = p / (rho_w |g|) + y, positive for upward flow
+/// (NaN where a line has no water near).
+pub fn gradient(scene: &Scene, particles: &[Particle], [y0, y1]: [f64; 2], span: [f64; 2]) -> f64 {
+    let gamma = scene.material(WATER).map_or(f64::NAN, |w| w.rho0)
+        * scene.gravity[0].hypot(scene.gravity[1]);
+    let head = |y: f64| {
+        let stations: Vec<f64> = stations(scene, span)
+            .map(|x| probe(scene, particles, Some(WATER), Quantity::Pressure, [x, y]))
+            .collect();
+        stations.iter().sum::<f64>() / stations.len() as f64 / gamma + y
+    };
+    (head(y0) - head(y1)) / (y1 - y0)
 }
 
 /// Mean rise of a material's surface across `span` since t = 0 (the scene's initial

@@ -75,7 +75,8 @@ pub fn params_for(scene: &Scene) -> Params {
         opaque_zero: 0,
         dt_viscous: scene.viscous_dt_limit() as f32,
         open_sides: scene.open_sides(),
-        _pad: [0; 3],
+        n_heads: scene.heads.len() as u32,
+        _pad: [0; 2],
     }
 }
 
@@ -87,5 +88,6 @@ pub fn sizes_for(scene: &Scene, params: &Params) -> Sizes {
         partials: params.n_partials as usize,
         records: scene.records.iter().map(|set| set.kind).collect(),
         coupled: scene.drag(),
+        heads: scene.heads.len(),
     }
 }

@@ -73,6 +73,9 @@ fn soil(s: &Scene) -> bool {
 fn drag(s: &Scene) -> bool {
     s.drag()
 }
+fn heads(s: &Scene) -> bool {
+    !s.heads.is_empty() && s.has(WATER)
+}
 fn walls_and_fluid(s: &Scene) -> bool {
     s.wall_count > 0 && fluid(s)
 }
@@ -205,11 +208,21 @@ pub static STEP: &[PassDef] = &[
         when: always,
     },
     PassDef {
+        name: "own_volume_sum",
+        shader: "drag",
+        over: Over::Moving,
+        binds: &[
+            Params, Control, Particles, CellCount, CellStart, Sorted, OwnVolume,
+        ],
+        twin: cpu::drag::own_volume_sum,
+        when: drag,
+    },
+    PassDef {
         name: "drag_coefficient",
         shader: "drag",
         over: Over::Moving,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate,
+            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate, OwnVolume,
         ],
         twin: cpu::drag::drag_coefficient,
         when: drag,
@@ -219,7 +232,7 @@ pub static STEP: &[PassDef] = &[
         shader: "drag",
         over: Over::Moving,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate, DragDv,
+            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate, DragDv, OwnVolume,
         ],
         twin: cpu::drag::drag,
         when: drag,
@@ -259,6 +272,16 @@ pub static STEP: &[PassDef] = &[
         binds: &[Params, Control, Particles, Rates, Soil, Carry],
         twin: cpu::integrate::drift,
         when: always,
+    },
+    PassDef {
+        name: "hold_heads",
+        shader: "heads",
+        over: Over::Fluid,
+        binds: &[
+            Params, Control, Particles, CellCount, CellStart, Sorted, Heads,
+        ],
+        twin: cpu::heads::hold_heads,
+        when: heads,
     },
 ];
 

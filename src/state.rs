@@ -89,6 +89,25 @@ pub struct Carry {
     pub _pad: f32,
 }
 
+/// Most head zones a scene holds.
+pub const MAX_HEADS: u32 = 8;
+
+/// A head zone as the `hold_heads` pass reads it: the water in `min..max` is held at
+/// rho_w |g| (level + rate t - y), t the time since the start of the current advance (which
+/// the host splits at the schedule's breakpoints, so the level is linear within it), with the
+/// mass rho_w V of the volume V = `lattice_sum / sum_j W_ij` its particle fills. 32 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Head {
+    pub min: [f32; 2],
+    pub max: [f32; 2],
+    pub level: f32,
+    pub rate: f32,
+    /// dx^2 sum W over the particle lattice: a particle's volume is this over its kernel sum.
+    pub lattice_sum: f32,
+    pub _pad: f32,
+}
+
 /// Constants of one material slot. 64 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -190,7 +209,9 @@ pub struct Params {
     /// `OPEN_LEFT`, `OPEN_RIGHT`, `OPEN_BOTTOM`, `OPEN_TOP`; through the others it stays, and the
     /// health check stops the run.
     pub open_sides: u32,
-    pub _pad: [u32; 3],
+    /// Head zones in the `heads` buffer.
+    pub n_heads: u32,
+    pub _pad: [u32; 2],
 }
 
 /// The range a pass runs over, `start..end` of the particles (or of the cells, for the cell

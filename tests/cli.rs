@@ -229,6 +229,51 @@ fn bad_saturated_soil_parameters_are_named_with_their_values() {
 }
 
 #[test]
+fn bad_head_zones_and_gradient_observers_are_named_with_their_values() {
+    let head = |edit: fn(&mut serde_json::Value)| {
+        error_in("darcy_column", move |v| edit(&mut v["heads"][0]))
+    };
+    let msg = head(|h| h["level"] = serde_json::json!([[0.0, 0.3], [0.5, 0.31], [0.4, 0.32]]));
+    assert_mentions(&msg, &["heads[0].level[2]", "increase", "0.4", "0.5"]);
+    let msg = head(|h| h["level"] = serde_json::json!([[-1.0, 0.3]]));
+    assert_mentions(&msg, &["heads[0].level[0]", "t >= 0", "-1"]);
+    let msg = head(|h| h["level"] = serde_json::json!([]));
+    assert_mentions(&msg, &["heads[0].level", "give a level"]);
+    let msg = head(|h| h["region"]["max"] = serde_json::json!([0.5, 0.02]));
+    assert_mentions(&msg, &["heads[0].region", "outside the domain"]);
+    let msg = head(|h| h["region"]["max"] = serde_json::json!([0.0, 0.02]));
+    assert_mentions(&msg, &["heads[0].region", "min < max"]);
+    let msg = head(|h| h["level"] = serde_json::json!("high"));
+    assert_mentions(&msg, &["heads[0].level"]);
+    let msg = error_in("darcy_column", |v| {
+        let zone = v["heads"][0].clone();
+        v["heads"].as_array_mut().unwrap().push(zone);
+    });
+    assert_mentions(&msg, &["heads[1].name", "inlet"]);
+    let msg = error_in("darcy_column", |v| {
+        v["gravity"] = serde_json::json!([1.0, -9.81]);
+    });
+    assert_mentions(&msg, &["heads[0]", "gravity along -y", "1.0"]);
+    let msg = error_in("soil_at_rest", |v| {
+        v["heads"] = serde_json::json!([{
+            "name": "inlet", "region": { "min": [0.0, 0.0], "max": [0.1, 0.02] }, "level": 0.3
+        }]);
+    });
+    assert_mentions(&msg, &["heads[0]", "no water material"]);
+    let obs = |edit: fn(&mut serde_json::Value)| {
+        error_in("darcy_column", move |v| edit(&mut v["observers"][1]))
+    };
+    let msg = obs(|o| {
+        o.as_object_mut().unwrap().remove("between");
+    });
+    assert_mentions(&msg, &["observers[1].between", "missing"]);
+    let msg = obs(|o| o["between"] = serde_json::json!([0.13, 0.04]));
+    assert_mentions(&msg, &["observers[1].between", "y0 < y1", "0.13"]);
+    let msg = obs(|o| o["y"] = serde_json::json!(0.1));
+    assert_mentions(&msg, &["observers[1].y", "gradient"]);
+}
+
+#[test]
 fn malformed_json_reports_line_and_column() {
     let msg = match parse_scene("{ \"name\": \"x\", ", "broken.json") {
         Ok(_) => panic!("accepted"),

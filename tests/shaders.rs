@@ -10,8 +10,8 @@ use sph3::buffers::{Access, Buf};
 use sph3::gpu::shaders;
 use sph3::schedule::{self, Over};
 use sph3::state::{
-    self, Carry, Control, Dispatch, Health, KERNEL_WENDLAND_C2, MaterialParams, Params, Particle,
-    Rate, Soil, WALL_FREE_SLIP, WALL_NO_SLIP,
+    self, Carry, Control, Dispatch, Head, Health, KERNEL_WENDLAND_C2, MaterialParams, Params,
+    Particle, Rate, Soil, WALL_FREE_SLIP, WALL_NO_SLIP,
 };
 
 fn struct_layout(module: &naga::Module, name: &str) -> Option<(u32, Vec<(String, u32)>)> {
@@ -82,6 +82,18 @@ fn shared_structs_match_rust_layout() {
             ],
         ),
         (
+            "Head",
+            size_of::<Head>(),
+            vec![
+                ("min", offset_of!(Head, min)),
+                ("max", offset_of!(Head, max)),
+                ("level", offset_of!(Head, level)),
+                ("rate", offset_of!(Head, rate)),
+                ("lattice_sum", offset_of!(Head, lattice_sum)),
+                ("_pad", offset_of!(Head, _pad)),
+            ],
+        ),
+        (
             "Carry",
             size_of::<Carry>(),
             vec![
@@ -143,6 +155,7 @@ fn shared_structs_match_rust_layout() {
                 ("opaque_zero", offset_of!(Params, opaque_zero)),
                 ("dt_viscous", offset_of!(Params, dt_viscous)),
                 ("open_sides", offset_of!(Params, open_sides)),
+                ("n_heads", offset_of!(Params, n_heads)),
             ],
         ),
         (

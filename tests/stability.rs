@@ -11,7 +11,7 @@ use serde_json::json;
 use sph3::output::Summary;
 use sph3::run::{RunOptions, run_case};
 use sph3::state::is_wall;
-use sph3::{BackendChoice, Error, Scene};
+use sph3::{BackendChoice, Error, Scene, Simulation};
 
 const A: f64 = 0.05715;
 
@@ -222,5 +222,28 @@ fn dam_break_from_a_perturbed_start_runs_clean() {
             ((z - 3.728) / 3.728).abs() < 0.05,
             "{backend:?}: front Z = {z} at T = 2.95"
         );
+    }
+}
+
+/// An advance much shorter than a step (the piece of a head schedule up to a breakpoint that
+/// a sum of output intervals falls just short of) lands in one clamped step and leaves the
+/// next advance its usual step count: it once set the GPU's batch estimate to 1e13 steps.
+#[test]
+fn an_advance_shorter_than_a_step_leaves_the_next_one_its_steps() {
+    let scene = dam_break(|_| {});
+    for backend in common::backends() {
+        let mut sim = Simulation::new(scene.clone(), backend).unwrap();
+        sim.advance_to(0.01).unwrap();
+        let before = sim.steps().unwrap();
+        sim.advance_to(0.01 + 1e-15).unwrap();
+        let micro = sim.steps().unwrap() - before;
+        let clock = std::time::Instant::now();
+        sim.advance_to(0.02).unwrap();
+        let next = sim.steps().unwrap() - before - micro;
+        let wall = clock.elapsed().as_secs_f64();
+        eprintln!("{backend:?}: {micro} step(s) for 1e-15 s, then {next} steps in {wall:.2} s");
+        assert_eq!(micro, 1, "{backend:?}");
+        let bound = (0.01 / scene.rest_dt_bound()).ceil() as u64;
+        assert!(next <= 3 * bound, "{backend:?}: {next} steps");
     }
 }

@@ -91,6 +91,7 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
     let built = build::particles(&case, dx, &walls, &regions, &materials, &mut report)?;
     let run = validate::run_controls(&case.run)?;
     let observers = validate::observers(&case, &materials)?;
+    let heads = validate::heads(&case, &materials)?;
     Ok(Scene {
         name: case.name,
         description: case.description,
@@ -104,6 +105,7 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
         records: built.records,
         wall_count: built.wall_count,
         wall_regions: walls,
+        heads,
         run,
         observers,
     })

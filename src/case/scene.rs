@@ -189,6 +189,13 @@ pub enum Observer {
         slot: u32,
         span: Option<[f64; 2]>,
     },
+    Gradient {
+        name: String,
+        /// The saturated soil.
+        slot: u32,
+        between: [f64; 2],
+        span: Option<[f64; 2]>,
+    },
 }
 
 impl Observer {
@@ -204,7 +211,8 @@ impl Observer {
             | Observer::SurfaceProfile { name, .. }
             | Observer::BlockEdge { name, .. }
             | Observer::DarcyFlux { name, .. }
-            | Observer::Heave { name, .. } => name,
+            | Observer::Heave { name, .. }
+            | Observer::Gradient { name, .. } => name,
         }
     }
 
@@ -228,6 +236,42 @@ impl Observer {
                     ..
                 }
         )
+    }
+}
+
+/// How close to a head schedule's breakpoint a time counts as past it, s: a sum of output
+/// intervals falls short of a breakpoint by rounding.
+const BREAK_TOLERANCE: f64 = 1e-9;
+
+/// A head boundary: the water in `min..max` held at rho_w |g| (level(t) - y) (`hold_heads`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeadZone {
+    pub name: String,
+    pub min: [f64; 2],
+    pub max: [f64; 2],
+    /// [t, level] points, times increasing: joined linearly, held before the first and after
+    /// the last (one point for a constant level).
+    pub schedule: Vec<[f64; 2]>,
+}
+
+impl HeadZone {
+    /// The level at time `t` and its rate of change there (the rate of the piece that starts
+    /// at `t`), m and m/s.
+    pub fn level_at(&self, t: f64) -> (f64, f64) {
+        let s = &self.schedule;
+        let last = s[s.len() - 1];
+        // Breakpoints within BREAK_TOLERANCE of `t` are passed, as `next_head_break` has them.
+        let t_on = t + BREAK_TOLERANCE;
+        if t_on < s[0][0] {
+            return (s[0][1], 0.0);
+        }
+        match s.windows(2).find(|w| t_on < w[1][0]) {
+            Some(w) => {
+                let rate = (w[1][1] - w[0][1]) / (w[1][0] - w[0][0]);
+                (w[0][1] + rate * (t - w[0][0]), rate)
+            }
+            None => (last[1], 0.0),
+        }
     }
 }
 
@@ -262,6 +306,7 @@ pub struct Scene {
     pub wall_count: usize,
     /// The wall shapes with their phases.
     pub wall_regions: Vec<(Region, u32)>,
+    pub heads: Vec<HeadZone>,
     pub run: RunControls,
     pub observers: Vec<Observer>,
 }
@@ -350,8 +395,42 @@ impl Scene {
         saturated && self.has(SOIL) && self.has(WATER)
     }
 
+    /// The first time after `t` at which a head schedule changes its rate (a breakpoint), if
+    /// any: a backend advance runs one linear piece of every schedule. A breakpoint within
+    /// `BREAK_TOLERANCE` of `t` counts as passed.
+    pub fn next_head_break(&self, t: f64) -> Option<f64> {
+        (self.heads.iter())
+            .flat_map(|z| z.schedule.iter().map(|p| p[0]))
+            .filter(|&b| b > t + BREAK_TOLERANCE)
+            .min_by(f64::total_cmp)
+    }
+
     /// The material in a slot, if the scene has it.
     pub fn material(&self, slot: u32) -> Option<&Material> {
         self.materials.get(slot as usize).and_then(|m| m.as_ref())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Levels follow the schedule's linear pieces; a time a rounding short of a breakpoint is
+    /// past it, for the level and for the next breakpoint alike.
+    #[test]
+    fn head_levels_follow_their_schedule() {
+        let zone = HeadZone {
+            name: "inlet".into(),
+            min: [0.0; 2],
+            max: [1.0; 2],
+            schedule: vec![[0.2, 1.0], [0.3, 1.5], [0.5, 1.5]],
+        };
+        assert_eq!(zone.level_at(0.0), (1.0, 0.0));
+        let (level, rate) = zone.level_at(0.25);
+        assert!((level - 1.25).abs() < 1e-12 && (rate - 5.0).abs() < 1e-12);
+        let short = 0.1 + 0.1 + 0.1; // 0.30000000000000004: past; 0.3 - 1e-12 too
+        assert_eq!(zone.level_at(short), (1.5, 0.0));
+        assert_eq!(zone.level_at(0.3 - 1e-12), (1.5, 0.0));
+        assert_eq!(zone.level_at(0.9), (1.5, 0.0));
     }
 }

@@ -26,6 +26,9 @@ pub struct CaseFile {
     pub bodies: Vec<BodySpec>,
     #[serde(default)]
     pub walls: Vec<WallSpec>,
+    /// Regions whose water is held at a piezometric level.
+    #[serde(default)]
+    pub heads: Vec<HeadSpec>,
     pub run: RunSpec,
     #[serde(default)]
     pub observers: Vec<ObserverSpec>,
@@ -174,6 +177,25 @@ pub struct WallSpec {
     pub slip: Slip,
 }
 
+/// A head boundary: the water inside `region` is held at the hydrostatic pressure of a
+/// piezometric `level`, rho_w |g| (level - y), constant or on a schedule.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeadSpec {
+    pub name: String,
+    pub region: Rect,
+    pub level: LevelSpec,
+}
+
+/// A piezometric level, m: one value, or [t, level] points (s, m) joined linearly and held
+/// before the first and after the last.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum LevelSpec {
+    Constant(f64),
+    Schedule(Vec<[f64; 2]>),
+}
+
 fn default_true() -> bool {
     true
 }
@@ -244,6 +266,10 @@ pub enum ObserverKind {
     DarcyFlux,
     /// Mean rise of a soil's surface across `span` since t = 0, m.
     Heave,
+    /// Mean hydraulic gradient between the heights `between` = [y0, y1] (y0 < y1) across
+    /// `span`, from the pore pressures: (h(y0) - h(y1)) / (y1 - y0), h = p / (rho_w |g|) + y;
+    /// positive for upward flow.
+    Gradient,
 }
 
 /// An observer as written in the case.
@@ -264,7 +290,9 @@ pub struct ObserverSpec {
     pub threshold: Option<f64>,
     /// Height of a `darcy_flux` observer's line, m.
     pub y: Option<f64>,
-    /// [x0, x1] of a `darcy_flux` or `heave` observer, m (default the material's extent at
-    /// t = 0).
+    /// Heights [y0, y1] of a `gradient` observer's lines, m.
+    pub between: Option<[f64; 2]>,
+    /// [x0, x1] of a `darcy_flux`, `gradient` or `heave` observer, m (default the material's
+    /// extent at t = 0).
     pub span: Option<[f64; 2]>,
 }

@@ -4,9 +4,10 @@
 use std::collections::HashSet;
 
 use super::geometry::Region;
-use super::scene::{Material, Observer, Quantity, RunControls, Seepage, SoilModel};
+use super::scene::{HeadZone, Material, Observer, Quantity, RunControls, Seepage, SoilModel};
 use super::schema::{
-    CaseFile, InitialStress, Leaving, MaterialKind, MaterialSpec, ObserverKind, Rect, RunSpec, Slip,
+    CaseFile, InitialStress, Leaving, LevelSpec, MaterialKind, MaterialSpec, ObserverKind, Rect,
+    RunSpec, Slip,
 };
 use crate::state::{self, MATERIAL_SLOTS};
 
@@ -98,6 +99,7 @@ fn observer_kind_name(kind: ObserverKind) -> &'static str {
         ObserverKind::BlockEdge => "block_edge",
         ObserverKind::DarcyFlux => "darcy_flux",
         ObserverKind::Heave => "heave",
+        ObserverKind::Gradient => "gradient",
     }
 }
 
@@ -577,6 +579,85 @@ pub(super) fn run_controls(r: &RunSpec) -> Check<RunControls> {
     })
 }
 
+/// Most head zones a scene may hold (`state::MAX_HEADS`).
+const MAX_HEADS: usize = state::MAX_HEADS as usize;
+
+/// The head boundaries, checked: a water material to hold, regions inside the domain, finite
+/// levels, schedule times increasing from 0.
+pub(super) fn heads(case: &CaseFile, materials: &[Option<Material>]) -> Check<Vec<HeadZone>> {
+    if case.heads.len() > MAX_HEADS {
+        return fail(
+            format!("heads[{MAX_HEADS}]"),
+            format!("at most {MAX_HEADS} head zones, got {}", case.heads.len()),
+        );
+    }
+    let mut zones: Vec<HeadZone> = Vec::new();
+    for (k, spec) in case.heads.iter().enumerate() {
+        let field = format!("heads[{k}]");
+        if materials[state::WATER as usize].is_none() {
+            return fail(
+                field,
+                "a head zone holds water: the case has no water material",
+            );
+        }
+        if !(case.gravity[0] == 0.0 && case.gravity[1] < 0.0) {
+            return fail(
+                field,
+                format!(
+                    "a head zone's level is a height: it needs gravity along -y, got {:?}",
+                    case.gravity
+                ),
+            );
+        }
+        if spec.name.trim().is_empty() || zones.iter().any(|z| z.name == spec.name) {
+            return fail(
+                format!("{field}.name"),
+                format!("`{}` must be a new, non-empty name", spec.name),
+            );
+        }
+        let Rect { min, max } = spec.region;
+        if !(0..2).all(|d| min[d].is_finite() && max[d].is_finite() && min[d] < max[d]) {
+            return fail(
+                format!("{field}.region"),
+                format!("must have min < max, got {min:?} .. {max:?}"),
+            );
+        }
+        check_inside(&format!("{field}.region"), min, max, &case.domain)?;
+        let schedule = match &spec.level {
+            LevelSpec::Constant(h) => vec![[0.0, *h]],
+            LevelSpec::Schedule(points) => points.clone(),
+        };
+        if schedule.is_empty() {
+            return fail(
+                format!("{field}.level"),
+                "give a level or [t, level] points",
+            );
+        }
+        for (p, &[t, h]) in schedule.iter().enumerate() {
+            let at = format!("{field}.level[{p}]");
+            if !(t.is_finite() && h.is_finite() && t >= 0.0) {
+                return fail(at, format!("must be [t >= 0, level], got [{t}, {h}]"));
+            }
+            if p > 0 && t <= schedule[p - 1][0] {
+                return fail(
+                    at,
+                    format!(
+                        "times must increase: {t} s follows {} s",
+                        schedule[p - 1][0]
+                    ),
+                );
+            }
+        }
+        zones.push(HeadZone {
+            name: spec.name.clone(),
+            min,
+            max,
+            schedule,
+        });
+    }
+    Ok(zones)
+}
+
 /// The observers, each with a column name unique in observables.csv.
 pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Check<Vec<Observer>> {
     let mut observers = Vec::new();
@@ -794,6 +875,30 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 slot: soil_slot(false)?,
                 span: span()?,
             },
+            ObserverKind::Gradient => {
+                let slot = soil_slot(true)?;
+                let [y0, y1] = spec.between.ok_or_else(|| {
+                    (
+                        format!("{field}.between"),
+                        "missing: a gradient observer needs the heights [y0, y1] of its lines"
+                            .to_string(),
+                    )
+                })?;
+                if !(y0.is_finite() && y1.is_finite() && y0 < y1) {
+                    return fail(
+                        format!("{field}.between"),
+                        format!("must be [y0, y1] with y0 < y1, got [{y0}, {y1}]"),
+                    );
+                }
+                let x = case.domain.min[0];
+                check_inside(&format!("{field}.between"), [x, y0], [x, y1], &case.domain)?;
+                Observer::Gradient {
+                    name: named("gradient")?,
+                    slot,
+                    between: [y0, y1],
+                    span: span()?,
+                }
+            }
         };
         let misplaced = [
             (
@@ -817,9 +922,17 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 matches!(spec.kind, ObserverKind::DarcyFlux),
             ),
             (
+                "between",
+                spec.between.is_some(),
+                matches!(spec.kind, ObserverKind::Gradient),
+            ),
+            (
                 "span",
                 spec.span.is_some(),
-                matches!(spec.kind, ObserverKind::DarcyFlux | ObserverKind::Heave),
+                matches!(
+                    spec.kind,
+                    ObserverKind::DarcyFlux | ObserverKind::Heave | ObserverKind::Gradient
+                ),
             ),
         ];
         if let Some((key, ..)) = misplaced.iter().find(|m| m.1 && !m.2) {

@@ -8,6 +8,7 @@
 pub mod density;
 pub mod drag;
 pub mod hash;
+pub mod heads;
 pub mod health;
 pub mod integrate;
 pub mod lanes;
@@ -27,7 +28,7 @@ use crate::profile::{PassTiming, Profile};
 use crate::records::RecordSet;
 use crate::schedule::{HEALTH, Layout, PassDef, step_passes};
 use crate::snapshot::Snapshot;
-use crate::state::{Health, Particle};
+use crate::state::{Head, Health, Particle};
 use lanes::CellView;
 
 /// What a twin reads and writes: the buffers as the GPU binds them (the range of the pass in
@@ -110,6 +111,10 @@ impl Backend for CpuBackend {
 
     fn adapter(&self) -> String {
         format!("CPU reference ({} threads)", rayon::current_num_threads())
+    }
+
+    fn set_heads(&mut self, heads: &[Head]) {
+        self.state.buf.heads[..heads.len()].copy_from_slice(heads);
     }
 
     fn advance(&mut self, duration: f64, report: Report) -> Result<()> {

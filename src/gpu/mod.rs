@@ -21,7 +21,7 @@ use crate::profile::PassTiming;
 use crate::records::{RecordKind, RecordSet};
 use crate::schedule::{self, Layout, PassDef, step_passes};
 use crate::snapshot::Snapshot;
-use crate::state::{Control, Health, Params, Particle};
+use crate::state::{Control, Head, Health, Params, Particle};
 use resources::{DeviceBuffers, Kernel, Scan};
 
 /// Most steps recorded into one command buffer.
@@ -248,6 +248,10 @@ impl Backend for GpuBackend {
         self.ctx.is_software()
     }
 
+    fn set_heads(&mut self, heads: &[Head]) {
+        self.write(Buf::Heads, bytemuck::cast_slice(heads));
+    }
+
     fn advance(&mut self, duration: f64, report: Report) -> Result<()> {
         let start = Control {
             elapsed: 0.0,
@@ -280,7 +284,10 @@ impl Backend for GpuBackend {
             let taken = (c.step - start.step) as u64;
             if c.done() {
                 self.step = c.step;
-                if taken > 0 {
+                // An advance of one (clamped) step says nothing of the step size: one much
+                // shorter than a step (the piece of a head schedule up to a breakpoint) would
+                // set the next estimate to billions of steps.
+                if taken > 1 {
                     self.dt_mean = Some(duration / taken as f64);
                 }
                 return Ok(());

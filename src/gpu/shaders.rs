@@ -67,6 +67,11 @@ pub const KERNELS: &[(&str, &str, Prelude)] = &[
         Prelude::Common,
     ),
     (
+        "heads",
+        include_str!("../../shaders/heads.wgsl"),
+        Prelude::Neighbours,
+    ),
+    (
         "integrate",
         include_str!("../../shaders/integrate.wgsl"),
         Prelude::Common,
