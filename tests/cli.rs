@@ -454,7 +454,7 @@ fn an_adapter_short_of_a_limit_is_a_clear_error() {
         &[
             "small",
             "max_storage_buffers_per_shader_stage",
-            "need 7",
+            "need 8",
             "allows 4",
         ],
     );
