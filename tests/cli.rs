@@ -459,5 +459,5 @@ fn an_adapter_short_of_a_limit_is_a_clear_error() {
         ],
     );
     let granted = sph3::gpu::check_limits(&scene, &wgpu::Limits::default(), "big").unwrap();
-    assert_eq!(granted.max_storage_buffers_per_shader_stage, 7);
+    assert_eq!(granted.max_storage_buffers_per_shader_stage, 8);
 }
