@@ -39,6 +39,8 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
         return;
     }
     let head = heads[zone];
+    // The cell lists are this step's, built before the drift: a particle moves far less than a
+    // cell in a step, and a neighbour so missed lies at the support's edge, where W is ~0.
     let sup = support();
     var sum_w = 0.0;
     let c = cell_coords(pi.pos);
