@@ -165,33 +165,14 @@ impl Simulation {
             let start = self.time;
             let end = (self.scene.next_head_break(start)).map_or(t, |b| b.min(t));
             if !self.scene.heads.is_empty() {
-                self.backend.set_heads(&self.head_levels(start));
+                self.backend
+                    .set_heads(&params::head_levels(&self.scene, start));
             }
             self.backend
                 .advance(end - start, &mut |done, steps| report(start + done, steps))?;
             self.time = end;
         }
         Ok(())
-    }
-
-    /// The head zones as the `hold_heads` pass reads them, with their levels at `t` and their
-    /// rates from there.
-    fn head_levels(&self, t: f64) -> Vec<state::Head> {
-        let s = &self.scene;
-        let lattice_sum = kernel::lattice_sum(s.dx as f32, s.h as f32, s.kernel.id());
-        (self.scene.heads.iter())
-            .map(|z| {
-                let (level, rate) = z.level_at(t);
-                state::Head {
-                    min: z.min.map(|v| v as f32),
-                    max: z.max.map(|v| v as f32),
-                    level: level as f32,
-                    rate: rate as f32,
-                    lattice_sum,
-                    _pad: 0.0,
-                }
-            })
-            .collect()
     }
 
     /// Steps taken so far.

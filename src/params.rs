@@ -2,8 +2,8 @@
 
 use crate::buffers::Sizes;
 use crate::case::Scene;
-use crate::kernel::{CELL_REACH, kernel_norm, kernel_w};
-use crate::state::{MaterialParams, Params, WATER, WORKGROUP};
+use crate::kernel::{CELL_REACH, kernel_norm, kernel_w, lattice_sum};
+use crate::state::{Head, MaterialParams, Params, WATER, WORKGROUP};
 
 /// Grid cells and parameters for a scene: cells of 2h / `CELL_REACH` over the domain.
 pub fn params_for(scene: &Scene) -> Params {
@@ -78,6 +78,25 @@ pub fn params_for(scene: &Scene) -> Params {
         n_heads: scene.heads.len() as u32,
         _pad: [0; 2],
     }
+}
+
+/// The scene's head zones as the `hold_heads` pass reads them, with their levels at `t` and
+/// their rates from there.
+pub fn head_levels(scene: &Scene, t: f64) -> Vec<Head> {
+    let lattice_sum = lattice_sum(scene.dx as f32, scene.h as f32, scene.kernel.id());
+    (scene.heads.iter())
+        .map(|z| {
+            let (level, rate) = z.level_at(t);
+            Head {
+                min: z.min.map(|v| v as f32),
+                max: z.max.map(|v| v as f32),
+                level: level as f32,
+                rate: rate as f32,
+                lattice_sum,
+                _pad: 0.0,
+            }
+        })
+        .collect()
 }
 
 /// The element counts of a scene's buffers.

@@ -8,7 +8,7 @@ use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
 use sph3::kernel::eos_pressure;
 use sph3::schedule::{PassDef, pass};
-use sph3::state::{Carry, Head, Health, Particle, REMOVED, Rate, SOIL, Soil, is_wall};
+use sph3::state::{Carry, Health, Particle, REMOVED, Rate, SOIL, Soil, is_wall};
 
 const HASH: [&str; 5] = [
     "clear_cells",
@@ -475,14 +475,7 @@ fn soil_state() -> (sph3::Scene, CpuBackend) {
         }]);
     });
     let mut cpu = CpuBackend::new(&scene);
-    cpu.state.buf.heads[0] = Head {
-        min: [0.32, 0.0],
-        max: [0.4, 0.03],
-        level: 0.06,
-        rate: 0.01,
-        lattice_sum: sph3::kernel::lattice_sum(scene.dx as f32, scene.h as f32, scene.kernel.id()),
-        _pad: 0.0,
-    };
+    cpu.state.buf.heads = sph3::params::head_levels(&scene, 0.0);
     let mats = cpu.state.buf.params.materials;
     let b = &mut cpu.state.buf;
     let (particles, soil, dx) = (&mut b.particles, &mut b.soil, scene.dx as f32);

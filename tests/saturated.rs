@@ -201,12 +201,8 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
         let (s_rms, s_max, s_n) = rms_max(&stress);
         let (p_rms, p_max, p_n) = rms_max(&pore);
         // The case's probe of the skeleton's sigma_yy at 0.15 m depth, from the soil records.
-        let probe = (scene.observers.iter())
-            .find(|o| o.name() == "syy:sand@0.2,0.05")
-            .expect("the case's stress probe");
-        let mut values = Vec::new();
-        evaluate(probe, &scene, &state, &mut values);
-        let probe_err = (values[0] + gamma_b * (depth - 0.05)) / (gamma_b * depth);
+        let syy = observed(&scene, &state, "syy:sand@0.2,0.05");
+        let probe_err = (syy + gamma_b * (depth - 0.05)) / (gamma_b * depth);
         let moved = surface_height(&scene, ps, SOIL, 0.2) - surface0;
         let top_speed = (ps.iter())
             .filter(|p| p.phase == SOIL || p.phase == WATER)
