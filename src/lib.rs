@@ -33,6 +33,7 @@ pub mod error;
 pub mod gpu;
 #[doc(hidden)]
 pub mod kernel;
+pub mod laplace;
 pub mod memory;
 pub mod observe;
 pub mod output;

@@ -1,6 +1,6 @@
-//! Log-log scatter plots as SVG (error against wall time in `benches/accuracy.rs`): axes with
-//! decade ticks, one polyline and marker set per series, a legend. Text is SVG text, so no
-//! font library is involved.
+//! Line plots as SVG, on log-log axes (error against wall time in `benches/accuracy.rs`) or
+//! linear ones (the sheet pile's head ramp): decade or round ticks, one polyline per series
+//! with its markers, a legend. Text is SVG text, so no font library is involved.
 
 use std::fmt::Write;
 
@@ -13,6 +13,93 @@ pub struct Series {
 const COLOURS: [&str; 6] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
 ];
+
+/// How an axis maps values: by decades, or evenly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scale {
+    Log,
+    Linear,
+}
+
+/// An axis: its scale, range and labelled ticks.
+struct Axis {
+    scale: Scale,
+    lo: f64,
+    hi: f64,
+    ticks: Vec<(f64, String)>,
+}
+
+impl Axis {
+    fn new(scale: Scale, values: impl Iterator<Item = f64> + Clone) -> Axis {
+        match scale {
+            Scale::Log => {
+                let (a, b) = decades(values);
+                let mut ticks = Vec::new();
+                for k in a..=b {
+                    ticks.push((10f64.powi(k), tick_label(k)));
+                    // Over one or two decades, 2 and 5 times each decade too.
+                    if b - a <= 2 && k < b {
+                        for m in [2.0, 5.0] {
+                            let v = m * 10f64.powi(k);
+                            ticks.push((v, format!("{v}")));
+                        }
+                    }
+                }
+                Axis {
+                    scale,
+                    lo: 10f64.powi(a),
+                    hi: 10f64.powi(b),
+                    ticks,
+                }
+            }
+            Scale::Linear => {
+                let (lo, hi) = (values.filter(|v| v.is_finite()))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                        (a.min(v), b.max(v))
+                    });
+                let (lo, hi) = match (lo.is_finite(), hi > lo) {
+                    (false, _) => (0.0, 1.0),
+                    (true, false) => (lo - 0.5, lo + 0.5),
+                    (true, true) => (lo, hi),
+                };
+                // A round step giving 4 to 10 ticks.
+                let raw = (hi - lo) / 5.0;
+                let mag = 10f64.powf(raw.log10().floor());
+                let step = [1.0, 2.0, 5.0, 10.0]
+                    .into_iter()
+                    .map(|m| m * mag)
+                    .find(|&s| s >= raw)
+                    .unwrap_or(10.0 * mag);
+                let (a, b) = ((lo / step).floor(), (hi / step).ceil());
+                let digits = (-(step.log10().floor()) as i32).max(0) as usize;
+                let ticks = (a as i64..=b as i64)
+                    .map(|k| {
+                        let v = k as f64 * step;
+                        (v, format!("{v:.digits$}"))
+                    })
+                    .collect();
+                Axis {
+                    scale,
+                    lo: a * step,
+                    hi: b * step,
+                    ticks,
+                }
+            }
+        }
+    }
+
+    /// Position of `v` along the axis, 0 at `lo` and 1 at `hi`.
+    fn at(&self, v: f64) -> f64 {
+        match self.scale {
+            Scale::Log => (v.log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10()),
+            Scale::Linear => (v - self.lo) / (self.hi - self.lo),
+        }
+    }
+
+    fn shows(&self, v: f64) -> bool {
+        v.is_finite() && (self.scale == Scale::Linear || v > 0.0)
+    }
+}
 
 /// Decade range [lo, hi] (powers of ten) covering the positive values.
 fn decades(values: impl Iterator<Item = f64>) -> (i32, i32) {
@@ -44,14 +131,25 @@ fn escape(s: &str) -> String {
 
 /// An SVG document plotting `series` on log-log axes.
 pub fn loglog_svg(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
+    svg(title, x_label, y_label, series, [Scale::Log, Scale::Log])
+}
+
+/// An SVG document plotting `series` with the axes' `scales` ([x, y]).
+pub fn svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    scales: [Scale; 2],
+) -> String {
     let (w, h) = (720.0, 480.0);
     let (left, right, top, bottom) = (80.0, 200.0, 40.0, 60.0);
     let (pw, ph) = (w - left - right, h - top - bottom);
     let all = || series.iter().flat_map(|s| s.points.iter());
-    let (x0, x1) = decades(all().map(|p| p.0));
-    let (y0, y1) = decades(all().map(|p| p.1));
-    let sx = |x: f64| left + pw * (x.log10() - x0 as f64) / (x1 - x0) as f64;
-    let sy = |y: f64| top + ph * (1.0 - (y.log10() - y0 as f64) / (y1 - y0) as f64);
+    let xa = Axis::new(scales[0], all().map(|p| p.0));
+    let ya = Axis::new(scales[1], all().map(|p| p.1));
+    let sx = |x: f64| left + pw * xa.at(x);
+    let sy = |y: f64| top + ph * (1.0 - ya.at(y));
 
     let mut svg = String::new();
     let _ = writeln!(
@@ -65,42 +163,26 @@ pub fn loglog_svg(title: &str, x_label: &str, y_label: &str, series: &[Series]) 
         left + pw / 2.0,
         escape(title)
     );
-    // Grid and ticks at every decade.
-    for k in x0..=x1 {
-        let x = sx(10f64.powi(k));
+    for (v, label) in &xa.ticks {
+        let x = sx(*v);
         let _ = writeln!(
             svg,
             r##"<line x1="{x:.1}" y1="{top}" x2="{x:.1}" y2="{}" stroke="#ddd"/><text x="{x:.1}" y="{}" text-anchor="middle">{}</text>"##,
             top + ph,
             top + ph + 18.0,
-            tick_label(k)
+            label
         );
     }
-    for k in y0..=y1 {
-        let y = sy(10f64.powi(k));
+    for (v, label) in &ya.ticks {
+        let y = sy(*v);
         let _ = writeln!(
             svg,
             r##"<line x1="{left}" y1="{y:.1}" x2="{}" y2="{y:.1}" stroke="#ddd"/><text x="{}" y="{:.1}" text-anchor="end">{}</text>"##,
             left + pw,
             left - 6.0,
             y + 4.0,
-            tick_label(k)
+            label
         );
-        // Over one or two decades, label 2 and 5 times each decade too.
-        if y1 - y0 <= 2 && k < y1 {
-            for m in [2.0, 5.0] {
-                let v = m * 10f64.powi(k);
-                let y = sy(v);
-                let _ = writeln!(
-                    svg,
-                    r##"<line x1="{left}" y1="{y:.1}" x2="{}" y2="{y:.1}" stroke="#eee"/><text x="{}" y="{:.1}" text-anchor="end">{}</text>"##,
-                    left + pw,
-                    left - 6.0,
-                    y + 4.0,
-                    v
-                );
-            }
-        }
     }
     let _ = writeln!(
         svg,
@@ -124,7 +206,7 @@ pub fn loglog_svg(title: &str, x_label: &str, y_label: &str, series: &[Series]) 
         let pts: Vec<(f64, f64)> = s
             .points
             .iter()
-            .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite())
+            .filter(|p| xa.shows(p.0) && ya.shows(p.1))
             .map(|p| (sx(p.0), sy(p.1)))
             .collect();
         let path: Vec<String> = pts
@@ -136,12 +218,15 @@ pub fn loglog_svg(title: &str, x_label: &str, y_label: &str, series: &[Series]) 
             r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="1.5"/>"#,
             path.join(" ")
         );
-        for p in &pts {
-            let _ = writeln!(
-                svg,
-                r#"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{c}"/>"#,
-                p.0, p.1
-            );
+        // Markers where the points are few enough to tell apart.
+        if pts.len() <= 60 {
+            for p in &pts {
+                let _ = writeln!(
+                    svg,
+                    r#"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{c}"/>"#,
+                    p.0, p.1
+                );
+            }
         }
         let ly = top + 16.0 + 20.0 * k as f64;
         let lx = left + pw + 14.0;
@@ -204,5 +289,19 @@ mod tests {
         assert_eq!(svg.matches("<polyline").count(), 2);
         assert_eq!(svg.matches("<circle").count(), 3 + 2);
         assert!(svg.contains("a&lt;b") && svg.ends_with("</svg>\n"));
+    }
+
+    #[test]
+    fn linear_axes_take_round_ticks_around_the_data() {
+        let a = Axis::new(Scale::Linear, [0.13, 1.07].into_iter());
+        let labels: Vec<&str> = a.ticks.iter().map(|t| t.1.as_str()).collect();
+        assert_eq!(labels, ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0", "1.2"]);
+        assert!(a.at(0.0).abs() < 1e-12 && (a.at(1.2) - 1.0).abs() < 1e-12);
+        let s = [Series {
+            label: "h".into(),
+            points: vec![(0.0, -1.0), (2.0, 3.0)],
+        }];
+        let svg = svg("t", "x", "y", &s, [Scale::Linear, Scale::Linear]);
+        assert_eq!(svg.matches("<circle").count(), 2 + 1);
     }
 }
