@@ -1,5 +1,5 @@
 //! Command-line interface: `sph3 run CASE.json [--backend gpu|cpu] [--out DIR] [--end-time T]
-//! [--no-frames] [--profile] [--render FIELD] [-q]` and `sph3 check CASE.json`.
+//! [--no-frames] [--profile] [--render FIELD[,FIELD...]] [-q]` and `sph3 check CASE.json`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -50,9 +50,9 @@ enum Command {
         /// Draw a PNG at every frame time coloured by `material`, `speed`, `pressure`,
         /// `density`, or a field of the scene's phases such as soil's `plastic_strain` or
         /// `shear_strain_rate` (frames/<case>_<field>_NNNN.png; the last also as
-        /// <case>_<field>.png).
-        #[arg(long, value_name = "FIELD")]
-        render: Option<String>,
+        /// <case>_<field>.png); several fields separated by commas draw one picture each.
+        #[arg(long, value_name = "FIELD[,FIELD...]", value_delimiter = ',')]
+        render: Vec<String>,
     },
     /// Validate a case file and print what it holds.
     Check {

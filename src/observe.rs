@@ -1,6 +1,7 @@
 //! Observers evaluated on a snapshot: front position, surface height and profile, point probes,
 //! energies, speed, the edge of a soil block that has not yielded, the seepage flux through a
-//! line, the hydraulic gradient between two lines and the heave of a soil's surface.
+//! line, the hydraulic gradient between two lines, the heave of a soil's surface and the head
+//! loss between two head zones.
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
 
@@ -13,10 +14,17 @@ use crate::snapshot::Snapshot;
 use crate::state::{Particle, SOIL, Soil, WATER, is_moving};
 
 /// Values of one observer on a snapshot of all particles (walls included), one per column
-/// (see [`Observer::columns`]); appended to `out`.
-pub fn evaluate(obs: &Observer, scene: &Scene, state: &Snapshot, out: &mut Vec<f64>) {
+/// (see [`Observer::columns`]) at time `t`; appended to `out`.
+pub fn evaluate(obs: &Observer, scene: &Scene, state: &Snapshot, t: f64, out: &mut Vec<f64>) {
     let particles = &state.particles;
     match obs {
+        Observer::HeadLoss {
+            upstream,
+            downstream,
+            ..
+        } => {
+            out.push(scene.heads[*upstream].level_at(t).0 - scene.heads[*downstream].level_at(t).0)
+        }
         Observer::SurfaceProfile { slot, stations, .. } => out.extend(
             stations
                 .iter()
@@ -83,8 +91,10 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
             span,
             ..
         } => gradient(scene, particles, *between, span_of(scene, *slot, *span)),
-        Observer::SurfaceProfile { .. } | Observer::BlockEdge { .. } => {
-            unreachable!("several columns or records: evaluated by `evaluate`")
+        Observer::SurfaceProfile { .. }
+        | Observer::BlockEdge { .. }
+        | Observer::HeadLoss { .. } => {
+            unreachable!("several columns, records or the time: evaluated by `evaluate`")
         }
     }
 }

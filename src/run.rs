@@ -25,9 +25,9 @@ pub struct RunOptions {
     pub progress: bool,
     /// Time every pass and print the table at the end (also in summary.json).
     pub profile: bool,
-    /// Draw a PNG coloured by this field (`render::fields` lists a scene's) at every frame
-    /// time, and the last as `<case>_<field>.png`.
-    pub render: Option<String>,
+    /// Draw a PNG coloured by each of these fields (`render::fields` lists a scene's) at every
+    /// frame time, and the last as `<case>_<field>.png`.
+    pub render: Vec<String>,
 }
 
 impl RunOptions {
@@ -40,7 +40,7 @@ impl RunOptions {
             frames: true,
             progress: false,
             profile: false,
-            render: None,
+            render: Vec::new(),
         }
     }
 }
@@ -219,10 +219,9 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             message: format!("must be a positive number, got {end}"),
         });
     }
-    let field = match &opts.render {
-        Some(name) => Some(render::field(&scene, name)?),
-        None => None,
-    };
+    let fields = (opts.render.iter())
+        .map(|name| render::field(&scene, name))
+        .collect::<Result<Vec<_>>>()?;
     let name = scene.name.clone();
     if opts.progress {
         eprintln!(
@@ -243,7 +242,7 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
     let observe_records = observers.iter().any(|o| o.needs_records());
     let mut frames: Vec<(f64, String)> = Vec::new();
     let frames_dir = dir.join("frames");
-    if opts.frames || field.is_some() {
+    if opts.frames || !fields.is_empty() {
         std::fs::create_dir_all(&frames_dir).map_err(|e| Error::io(&frames_dir, e))?;
     }
     let mut pictures = 0usize;
@@ -255,7 +254,7 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
                       obs: bool,
                       frame: bool|
      -> Result<()> {
-        let picture = frame && field.is_some();
+        let picture = frame && !fields.is_empty();
         let frame = frame && opts.frames;
         let t = sim.time();
         if !(frame || picture || (obs && !observers.is_empty())) {
@@ -270,18 +269,20 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
                 records: Vec::new(),
             }
         };
-        if let Some(field) = field.filter(|_| picture) {
-            let img = render::render(sim.scene(), &state, field, t, 800);
-            let file = frames_dir.join(format!("{name}_{field}_{pictures:04}.png"));
-            render::write_png(&file, &img)?;
-            let last = dir.join(format!("{name}_{field}.png"));
-            std::fs::copy(&file, &last).map_err(|e| Error::io(&last, e))?;
+        if picture {
+            for &field in &fields {
+                let img = render::render(sim.scene(), &state, field, t, 800);
+                let file = frames_dir.join(format!("{name}_{field}_{pictures:04}.png"));
+                render::write_png(&file, &img)?;
+                let last = dir.join(format!("{name}_{field}.png"));
+                std::fs::copy(&file, &last).map_err(|e| Error::io(&last, e))?;
+            }
             pictures += 1;
         }
         if obs {
             let mut values = Vec::with_capacity(names.len());
             for o in &observers {
-                observe::evaluate(o, sim.scene(), &state, &mut values);
+                observe::evaluate(o, sim.scene(), &state, t, &mut values);
             }
             csv.row(t, &values)?;
         }

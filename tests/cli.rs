@@ -229,6 +229,30 @@ fn bad_saturated_soil_parameters_are_named_with_their_values() {
 }
 
 #[test]
+fn bad_head_loss_observers_are_named_with_their_values() {
+    let obs = |edit: fn(&mut serde_json::Value)| {
+        error_in("sheet_pile", move |v| edit(&mut v["observers"][0]))
+    };
+    let msg = obs(|o| o["upstream"] = serde_json::json!("inlet"));
+    assert_mentions(&msg, &["observers[0].upstream", "no head zone", "inlet"]);
+    let msg = obs(|o| {
+        o.as_object_mut().unwrap().remove("downstream");
+    });
+    assert_mentions(&msg, &["observers[0].downstream", "missing"]);
+    let msg = error_in("darcy_column", |v| {
+        v["observers"][0]["upstream"] = serde_json::json!("inlet");
+    });
+    assert_mentions(
+        &msg,
+        &["observers[0].upstream", "darcy_flux", "takes no upstream"],
+    );
+    let msg = error_in("sheet_pile", |v| {
+        v["bodies"][1]["hydrostatic"] = serde_json::json!(false);
+    });
+    assert_mentions(&msg, &["bodies[1].level", "hydrostatic"]);
+}
+
+#[test]
 fn bad_head_zones_and_gradient_observers_are_named_with_their_values() {
     let head = |edit: fn(&mut serde_json::Value)| {
         error_in("darcy_column", move |v| edit(&mut v["heads"][0]))
@@ -312,7 +336,7 @@ fn run_writes_summary_observables_and_paraview_frames() {
             "--end-time",
             "0.04",
             "--render",
-            "pressure",
+            "pressure,speed",
             "--out",
         ])
         .arg(&out)
@@ -372,6 +396,8 @@ fn run_writes_summary_observables_and_paraview_frames() {
         .count();
     assert!(coloured > 10_000, "{coloured} coloured pixels");
     assert!(out.join("frames/hydrostatic_pressure_0000.png").exists());
+    assert!(out.join("frames/hydrostatic_speed_0000.png").exists());
+    assert!(out.join("hydrostatic_speed.png").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
 

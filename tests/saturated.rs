@@ -1,15 +1,15 @@
 //! Saturated soil: the soil-water drag of Eq. (7) against its closed forms, on both backends.
 
 mod common;
+use common::observed;
 
 use sph3::buffers::Buf;
 use sph3::case::Quantity;
 use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
 use sph3::kernel::{kernel_norm, kernel_w};
-use sph3::observe::{darcy_flux, evaluate, heave, probe, surface_height};
+use sph3::observe::{darcy_flux, heave, probe, surface_height};
 use sph3::schedule::pass;
-use sph3::snapshot::Snapshot;
 use sph3::state::{Particle, SOIL, Soil, WATER};
 use sph3::{Scene, Simulation};
 
@@ -201,7 +201,7 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
         let (s_rms, s_max, s_n) = rms_max(&stress);
         let (p_rms, p_max, p_n) = rms_max(&pore);
         // The case's probe of the skeleton's sigma_yy at 0.15 m depth, from the soil records.
-        let syy = observed(&scene, &state, "syy:sand@0.2,0.05");
+        let syy = observed(&scene, &state, sim.time(), "syy:sand@0.2,0.05");
         let probe_err = (syy + gamma_b * (depth - 0.05)) / (gamma_b * depth);
         let moved = surface_height(&scene, ps, SOIL, 0.2) - surface0;
         let top_speed = (ps.iter())
@@ -277,16 +277,6 @@ fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
     assert_eq!(heave(&scene, &scene.particles, SOIL, span), 0.0);
 }
 
-/// The value of the scene's observer `name` on a snapshot.
-fn observed(scene: &Scene, state: &Snapshot, name: &str) -> f64 {
-    let obs = (scene.observers.iter())
-        .find(|o| o.name() == name)
-        .unwrap_or_else(|| panic!("no observer `{name}`"));
-    let mut out = Vec::new();
-    evaluate(obs, scene, state, &mut out);
-    out[0]
-}
-
 /// Piezometric head p / (rho_w g) + y of the water at `point`.
 fn head_at(scene: &Scene, ps: &[Particle], point: [f64; 2]) -> f64 {
     probe(scene, ps, Some(WATER), Quantity::Pressure, point) / (RHO_W * G) + point[1]
@@ -346,8 +336,8 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
         let state = sim.snapshot().unwrap();
         let ps = &state.particles;
         let (q, i) = (
-            observed(&scene, &state, "flux"),
-            observed(&scene, &state, "gradient"),
+            observed(&scene, &state, sim.time(), "flux"),
+            observed(&scene, &state, sim.time(), "gradient"),
         );
         let darcy = q / (K * i) - 1.0;
         // Heads across the width at heights through the sand's body; their best line.
@@ -373,7 +363,7 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
         let (base, top) = (mean_head(0.03), mean_head(0.175));
         let drag = drag_on_soil_above(&scene, ps, 0.03) / (RHO_W * G * (base - top) * width) - 1.0;
         let held = (head_at(&scene, ps, [0.05, 0.01]) - level) / (level - top);
-        let heave = observed(&scene, &state, "heave");
+        let heave = observed(&scene, &state, sim.time(), "heave");
         eprintln!(
             "{backend:?}: q = {q:.4e} m/s, i = {i:.4} ({:.3} i_cr), q / (k i) - 1 = {:+.2} %; \
              pore pressure off its line by at most {:.2} % of its drop; drag over gamma_w dh \
@@ -427,8 +417,8 @@ fn quick_condition_heaves_at_the_critical_gradient() {
             sim.advance_to(t)
                 .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
             let state = sim.snapshot().unwrap();
-            let i = observed(&scene, &state, "gradient") / i_cr;
-            let heave = observed(&scene, &state, "heave");
+            let i = observed(&scene, &state, sim.time(), "gradient") / i_cr;
+            let heave = observed(&scene, &state, sim.time(), "heave");
             if i < 0.95 {
                 below = below.max(heave);
             }

@@ -200,6 +200,22 @@ fn bodies(
             _ => mat.rho0,
         };
         let top = region.bounds().1[1];
+        let level = match body.level {
+            Some(_) if !body.hydrostatic => {
+                return fail(
+                    format!("{field}.level"),
+                    "a level applies to a hydrostatic body: add `hydrostatic: true`",
+                );
+            }
+            Some(l) if !l.is_finite() => {
+                return fail(
+                    format!("{field}.level"),
+                    format!("must be a height, got {l}"),
+                );
+            }
+            Some(l) => l,
+            None => top,
+        };
         let before = out.len();
         let layers = match &mat.soil {
             Some(m) if m.seepage.is_some() => Layers::Solid,
@@ -220,7 +236,7 @@ fn bodies(
                 p = -(sxx + syy + sxx) / 3.0;
                 stress = [sxx as f32, syy as f32, 0.0, sxx as f32];
             } else if body.hydrostatic {
-                p = mat.rho0 * (-case.gravity[1]) * (top - pos[1]);
+                p = (mat.rho0 * (-case.gravity[1]) * (level - pos[1])).max(0.0);
                 rho = mat.rho0 * (p / stiffness + 1.0).max(1e-6).powf(1.0 / 7.0);
             }
             let particle = Particle {

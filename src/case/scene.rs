@@ -196,6 +196,12 @@ pub enum Observer {
         between: [f64; 2],
         span: Option<[f64; 2]>,
     },
+    HeadLoss {
+        name: String,
+        /// Indices into the scene's head zones.
+        upstream: usize,
+        downstream: usize,
+    },
 }
 
 impl Observer {
@@ -212,7 +218,8 @@ impl Observer {
             | Observer::BlockEdge { name, .. }
             | Observer::DarcyFlux { name, .. }
             | Observer::Heave { name, .. }
-            | Observer::Gradient { name, .. } => name,
+            | Observer::Gradient { name, .. }
+            | Observer::HeadLoss { name, .. } => name,
         }
     }
 

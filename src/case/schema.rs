@@ -146,6 +146,9 @@ pub struct BodySpec {
     /// Initialise density and pressure hydrostatically below the body's top (default false).
     #[serde(default)]
     pub hydrostatic: bool,
+    /// The piezometric level of a hydrostatic body, m (default its top): p = rho0 |g|
+    /// (level - y), 0 above it. A closed reservoir takes a level above its lid.
+    pub level: Option<f64>,
     /// Initial velocity of every particle of the body, m/s (default at rest).
     #[serde(default)]
     pub velocity: [f64; 2],
@@ -270,6 +273,9 @@ pub enum ObserverKind {
     /// `span`, from the pore pressures: (h(y0) - h(y1)) / (y1 - y0), h = p / (rho_w |g|) + y;
     /// positive for upward flow.
     Gradient,
+    /// Head loss between two head zones: the `upstream` zone's level less the `downstream`
+    /// one's, m, from their schedules.
+    HeadLoss,
 }
 
 /// An observer as written in the case.
@@ -295,4 +301,7 @@ pub struct ObserverSpec {
     /// [x0, x1] of a `darcy_flux`, `gradient` or `heave` observer, m (default the material's
     /// extent at t = 0).
     pub span: Option<[f64; 2]>,
+    /// Head zones of a `head_loss` observer (their names).
+    pub upstream: Option<String>,
+    pub downstream: Option<String>,
 }

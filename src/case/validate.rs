@@ -100,6 +100,7 @@ fn observer_kind_name(kind: ObserverKind) -> &'static str {
         ObserverKind::DarcyFlux => "darcy_flux",
         ObserverKind::Heave => "heave",
         ObserverKind::Gradient => "gradient",
+        ObserverKind::HeadLoss => "head_loss",
     }
 }
 
@@ -899,6 +900,29 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                     span: span()?,
                 }
             }
+            ObserverKind::HeadLoss => {
+                let zone = |key: &str, given: &Option<String>| -> Check<usize> {
+                    let zone = given.as_deref().ok_or_else(|| {
+                        (
+                            format!("{field}.{key}"),
+                            "missing: a head_loss observer needs the names of its upstream and \
+                             downstream head zones"
+                                .to_string(),
+                        )
+                    })?;
+                    (case.heads.iter().position(|h| h.name == zone)).ok_or_else(|| {
+                        (
+                            format!("{field}.{key}"),
+                            format!("no head zone is named `{zone}`"),
+                        )
+                    })
+                };
+                Observer::HeadLoss {
+                    name: named("head_loss")?,
+                    upstream: zone("upstream", &spec.upstream)?,
+                    downstream: zone("downstream", &spec.downstream)?,
+                }
+            }
         };
         let misplaced = [
             (
@@ -925,6 +949,16 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 "between",
                 spec.between.is_some(),
                 matches!(spec.kind, ObserverKind::Gradient),
+            ),
+            (
+                "upstream",
+                spec.upstream.is_some(),
+                matches!(spec.kind, ObserverKind::HeadLoss),
+            ),
+            (
+                "downstream",
+                spec.downstream.is_some(),
+                matches!(spec.kind, ObserverKind::HeadLoss),
             ),
             (
                 "span",

@@ -217,7 +217,12 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
     let (lo, hi) = colour_range((0..particles.len()).filter_map(value).collect());
     let span = if hi > lo { hi - lo } else { 1.0 };
     let r = 0.5 * scene.dx * scale;
-    for (i, p) in particles.iter().enumerate() {
+    // The particles that carry the field last, so that a layer without it (the pore water
+    // over a soil's strain rate) does not hide it.
+    let (carrying, rest): (Vec<usize>, Vec<usize>) =
+        (0..particles.len()).partition(|&i| value(i).is_some());
+    for i in rest.into_iter().chain(carrying) {
+        let p = &particles[i];
         if !(is_moving(p.phase) || is_wall(p.phase)) {
             continue;
         }
