@@ -1,0 +1,308 @@
+//! Seepage failure around a sheet pile (`cases/sheet_pile.json`, the paper's Figs. 16-18) against
+//! the Laplace solution on the same box and Terzaghi's prism criterion from it
+//! (`sph3::laplace`, VALIDATION.md section 4).
+//!
+//! `ramp` (default): the case's schedule, its steps scaled to the prism criterion h_T of the
+//! pile as modelled at this spacing (4 dx thick): 0.5 h_T held 1 s, then 0.7, 0.8, 0.9
+//! (held 1 s), 0.95, 1.0, 1.05 and 1.1 h_T (0.5 s each), each step reached in 0.1 s. Prints,
+//! at the end of each hold, the heave, the exit gradient, the soil and water speed and the pore
+//! pressure at the tensiometer point, and where piping starts (the heave past 0.5 dx with the
+//! soil at the tensiometer point faster than 0.05 m/s); at the end of the first hold the pore
+//! pressures against the Laplace solution at every lattice point of the sand 2h from the walls
+//! and the pile. `--svg DIR` writes the ramp's time series (`sheet_pile_ramp.svg`), the heave
+//! and exit gradient against the head loss (`sheet_pile_heave.svg`) and pictures of the end
+//! state (`sheet_pile_{speed,pressure,shear_strain_rate}.png`) there.
+//!
+//! `holds`: h / h_T = 0.8, 0.9, 1.0 and 1.1 each from rest (reached in 0.3 s, held to 1.5 s),
+//! printing heave and speed at the end of each.
+//!
+//! `cargo bench --bench sheet_pile -- [ramp|holds] [--dx 0.01] [--backend cpu|gpu] [--svg DIR]`
+//! (dx = 10 mm: the ramp about 8 minutes on 2 CPU cores; dx = 5 mm about 8x that).
+
+mod common;
+
+use std::time::Instant;
+
+use common::case;
+use sph3::case::{Observer, Quantity, Scene};
+use sph3::laplace::{Seepage, SheetPileBox, largest_exit_gradient, pressure_error};
+use sph3::observe::{evaluate, probe};
+use sph3::output::plot::{Scale, Series, svg};
+use sph3::output::render::{render, write_png};
+use sph3::snapshot::Snapshot;
+use sph3::state::{SOIL, WATER};
+use sph3::{BackendChoice, Simulation};
+
+const I_CR: f64 = 1.65 / 1.7;
+const WIDTH: f64 = 0.8;
+const SAND_TOP: f64 = 0.3;
+const TIP: f64 = 0.2;
+const PILE_X: f64 = 0.4;
+const DOWNSTREAM_LEVEL: f64 = 0.48;
+const TENSIOMETER: [f64; 2] = [0.45, 0.2];
+
+/// The pile as modelled: 4 dx thick about its axis.
+fn geometry(dx: f64) -> SheetPileBox {
+    SheetPileBox {
+        width: WIDTH,
+        depth: SAND_TOP,
+        pile: [PILE_X - 2.0 * dx, PILE_X + 2.0 * dx],
+        tip: TIP,
+    }
+}
+
+/// The case at spacing `dx` with the upstream level on `schedule` ([t, h] with h the head loss).
+fn scene(dx: f64, schedule: &[[f64; 2]]) -> Scene {
+    let g = geometry(dx);
+    case("sheet_pile", |v| {
+        v["particle_spacing"] = serde_json::json!(dx);
+        v["walls"][1]["rectangle"]["min"][0] = serde_json::json!(g.pile[0]);
+        v["walls"][1]["rectangle"]["max"][0] = serde_json::json!(g.pile[1]);
+        let levels: Vec<[f64; 2]> = (schedule.iter())
+            .map(|&[t, h]| [t, DOWNSTREAM_LEVEL + h])
+            .collect();
+        v["heads"][0]["level"] = serde_json::json!(levels);
+        v["run"]["end_time"] = serde_json::json!(schedule.last().unwrap()[0]);
+        for o in v["observers"].as_array_mut().unwrap() {
+            match o["name"].as_str() {
+                Some("heave") => o["span"] = serde_json::json!([g.pile[1], g.pile[1] + 0.1]),
+                Some("exit_gradient") => {
+                    o["between"] = serde_json::json!([SAND_TOP - 2.0 * dx, SAND_TOP]);
+                    o["span"] = serde_json::json!([g.pile[1], g.pile[1] + 2.0 * dx]);
+                }
+                _ => {}
+            }
+        }
+    })
+}
+
+/// Steps to `fractions` of `h_t`, each reached in `rise` and held for its hold.
+fn schedule(h_t: f64, steps: &[(f64, f64)], rise: f64) -> (Vec<[f64; 2]>, Vec<(f64, f64)>) {
+    let (mut points, mut ends, mut t) = (vec![[0.0, 0.0]], Vec::new(), 0.0);
+    for (k, &(f, hold)) in steps.iter().enumerate() {
+        t += if k == 0 { 2.0 * rise } else { rise };
+        points.push([t, f * h_t]);
+        t += hold;
+        points.push([t, f * h_t]);
+        ends.push((t, f));
+    }
+    (points, ends)
+}
+
+fn observed(scene: &Scene, state: &Snapshot, t: f64, name: &str) -> f64 {
+    let obs: &Observer = (scene.observers.iter())
+        .find(|o| o.name() == name)
+        .unwrap_or_else(|| panic!("no observer `{name}`"));
+    let mut out = Vec::new();
+    evaluate(obs, scene, state, t, &mut out);
+    out[0]
+}
+
+/// The readings of one snapshot.
+#[derive(Clone, Copy)]
+struct Reading {
+    t: f64,
+    h: f64,
+    heave: f64,
+    exit: f64,
+    soil_speed: f64,
+    water_speed: f64,
+    p: f64,
+}
+
+fn read(scene: &Scene, state: &Snapshot, t: f64) -> Reading {
+    let ps = &state.particles;
+    Reading {
+        t,
+        h: observed(scene, state, t, "head_loss"),
+        heave: observed(scene, state, t, "heave"),
+        exit: observed(scene, state, t, "exit_gradient"),
+        soil_speed: probe(scene, ps, Some(SOIL), Quantity::Speed, TENSIOMETER),
+        water_speed: probe(scene, ps, Some(WATER), Quantity::Speed, TENSIOMETER),
+        p: probe(scene, ps, Some(WATER), Quantity::Pressure, TENSIOMETER),
+    }
+}
+
+fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>) {
+    let laplace = Seepage::solve(geometry(dx), 0.0025);
+    let h_t = laplace.critical_head_loss(I_CR);
+    let steps = [
+        (0.5, 1.0),
+        (0.7, 0.5),
+        (0.8, 0.5),
+        (0.9, 1.0),
+        (0.95, 0.5),
+        (1.0, 0.5),
+        (1.05, 0.5),
+        (1.1, 0.5),
+    ];
+    let (points, ends) = schedule(h_t, &steps, 0.1);
+    let scene = scene(dx, &points);
+    println!(
+        "sheet pile, dx = {dx} m ({} moving particles), {backend:?}: Terzaghi's prism on this box \
+         (pile {:.0} mm thick) h_T = {h_t:.4} m = {:.3} i_cr D; Laplace exit gradient at the \
+         pile {:.3} h / m",
+        scene.moving_count(),
+        4000.0 * dx,
+        h_t / (I_CR * 0.1),
+        laplace.exit_gradient(geometry(dx).pile[1] + dx, 2.0 * dx)
+    );
+    let mut sim = Simulation::new(scene.clone(), backend).unwrap();
+    let (start, mut series, mut piping) = (Instant::now(), Vec::new(), None::<Reading>);
+    let end = points.last().unwrap()[0];
+    let mut next_end = 0;
+    println!("h/h_T  t (s)  heave (dx)  exit i/i_cr  v_soil (m/s)  v_water (m/s)  p (Pa)");
+    let mut k = 1;
+    loop {
+        let t = (0.01 * k as f64).min(end);
+        k += 1;
+        if let Err(e) = sim.advance_to(t) {
+            println!("stopped at t = {:.3} s: {e}", sim.time());
+            break;
+        }
+        let state = sim.snapshot().unwrap();
+        let r = read(&scene, &state, t);
+        series.push(r);
+        if piping.is_none() && r.heave > 0.5 * dx && r.soil_speed > 0.05 {
+            piping = Some(r);
+            println!(
+                "piping at t = {t:.2} s, h = {:.4} m = {:.3} h_T: heave {:.2} dx, soil {:.3} m/s, \
+                 water {:.3} m/s, p {:.0} Pa at the tensiometer point",
+                r.h,
+                r.h / h_t,
+                r.heave / dx,
+                r.soil_speed,
+                r.water_speed,
+                r.p
+            );
+        }
+        if next_end < ends.len() && t >= ends[next_end].0 - 1e-9 {
+            println!(
+                "{:5.2}  {t:5.2}  {:10.3}  {:11.3}  {:12.2e}  {:13.2e}  {:6.0}",
+                ends[next_end].1,
+                r.heave / dx,
+                r.exit / I_CR,
+                r.soil_speed,
+                r.water_speed,
+                r.p
+            );
+            if next_end == 0 {
+                let ps = &state.particles;
+                let (max, rms, n) =
+                    pressure_error(&laplace, &scene, ps, [r.h, DOWNSTREAM_LEVEL], 2.0 * scene.h);
+                let (x_max, i_max, i_pile) = largest_exit_gradient(&laplace, &scene, ps);
+                println!(
+                    "       pore pressure against Laplace at {n} points 2h clear: max {:.2} %, \
+                     RMS {:.2} % of rho_w g h; downstream exit gradient largest at x = {x_max:.3} \
+                     ({:.3} i_cr; at the pile {:.3} i_cr)",
+                    100.0 * max,
+                    100.0 * rms,
+                    i_max / I_CR,
+                    i_pile / I_CR
+                );
+            }
+            next_end += 1;
+        }
+        if t >= end {
+            break;
+        }
+    }
+    println!(
+        "wall time {:.0} s for {:.2} s simulated",
+        start.elapsed().as_secs_f64(),
+        sim.time()
+    );
+    if let Some(dir) = svg_dir {
+        // The paper's Figs. 9, 17 and 18 at the end of the ramp: speed, pore pressure and the
+        // soil's shear strain rate.
+        let state = sim.snapshot().unwrap();
+        for field in ["speed", "pressure", "shear_strain_rate"] {
+            let img = render(&scene, &state, field, sim.time(), 800);
+            let path = format!("{dir}/sheet_pile_{field}.png");
+            write_png(std::path::Path::new(&path), &img).unwrap();
+            println!("wrote {path}");
+        }
+        let line = |label: &str, f: &dyn Fn(&Reading) -> f64, x: &dyn Fn(&Reading) -> f64| Series {
+            label: label.into(),
+            points: series.iter().map(|r| (x(r), f(r))).collect(),
+        };
+        let time = |r: &Reading| r.t;
+        let ramp = svg(
+            &format!(
+                "Sheet pile, dx = {} mm: head ramp and response",
+                1000.0 * dx
+            ),
+            "t (s)",
+            "normalised",
+            &[
+                line("h / h_T", &|r| r.h / h_t, &time),
+                line("heave / dx", &|r| r.heave / dx, &time),
+                line("exit gradient / i_cr", &|r| r.exit / I_CR, &time),
+                line("soil speed (0.1 m/s)", &|r| r.soil_speed / 0.1, &time),
+            ],
+            [Scale::Linear, Scale::Linear],
+        );
+        let head = |r: &Reading| r.h / h_t;
+        let against = svg(
+            &format!("Sheet pile, dx = {} mm: against the head loss", 1000.0 * dx),
+            "h / h_T",
+            "normalised",
+            &[
+                line("heave / dx", &|r| r.heave / dx, &head),
+                line("exit gradient / i_cr", &|r| r.exit / I_CR, &head),
+            ],
+            [Scale::Linear, Scale::Linear],
+        );
+        for (name, doc) in [
+            ("sheet_pile_ramp.svg", ramp),
+            ("sheet_pile_heave.svg", against),
+        ] {
+            let path = format!("{dir}/{name}");
+            std::fs::write(&path, doc).unwrap();
+            println!("wrote {path}");
+        }
+    }
+}
+
+fn holds(dx: f64, backend: BackendChoice) {
+    let h_t = Seepage::solve(geometry(dx), 0.0025).critical_head_loss(I_CR);
+    println!("sheet pile, dx = {dx} m, {backend:?}: held heads from rest, h_T = {h_t:.4} m");
+    println!("h/h_T  heave (dx)  v_soil (m/s)  v_water (m/s)  p (Pa)  wall (s)");
+    for f in [0.8, 0.9, 1.0, 1.1] {
+        let points = [[0.0, 0.0], [0.3, f * h_t], [1.5, f * h_t]];
+        let scene = scene(dx, &points);
+        let start = Instant::now();
+        let mut sim = Simulation::new(scene.clone(), backend).unwrap();
+        match sim.advance_to(1.5) {
+            Ok(()) => {
+                let state = sim.snapshot().unwrap();
+                let r = read(&scene, &state, 1.5);
+                println!(
+                    "{f:5.2}  {:10.3}  {:12.2e}  {:13.2e}  {:6.0}  {:8.0}",
+                    r.heave / dx,
+                    r.soil_speed,
+                    r.water_speed,
+                    r.p,
+                    start.elapsed().as_secs_f64()
+                );
+            }
+            Err(e) => println!("{f:5.2}  stopped at t = {:.3} s: {e}", sim.time()),
+        }
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value =
+        |flag: &str| (args.iter().position(|a| a == flag)).and_then(|k| args.get(k + 1).cloned());
+    let dx: f64 = value("--dx").map_or(0.01, |v| v.parse().expect("--dx"));
+    let backend = match value("--backend").as_deref() {
+        Some("gpu") => BackendChoice::Gpu,
+        _ => BackendChoice::Cpu,
+    };
+    if args.iter().any(|a| a == "holds") {
+        holds(dx, backend);
+    } else {
+        ramp(dx, backend, value("--svg").as_deref());
+    }
+}
