@@ -26,6 +26,7 @@ pub mod backend;
 #[doc(hidden)]
 pub mod buffers;
 pub mod case;
+pub mod contour;
 #[doc(hidden)]
 pub mod cpu;
 pub mod error;

@@ -1,11 +1,13 @@
 //! Observers evaluated on a snapshot: front position, surface height and profile, point probes,
 //! energies, speed, the edge of a soil block that has not yielded, the seepage flux through a
-//! line, the hydraulic gradient between two lines, the heave of a soil's surface and the head
-//! loss between two head zones.
+//! line, the hydraulic gradient between two lines, the heave of a soil's surface, the head loss
+//! between two head zones, and a material's centroid height, mean vertical velocity and
+//! circularity (Hysing et al.'s measures of a rising bubble).
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
 
 use crate::case::{Observer, Quantity, Scene};
+use crate::contour;
 use crate::kernel::{kernel_norm, kernel_w};
 use crate::params::params_for;
 use crate::physics::energy::soil_energy;
@@ -91,11 +93,40 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
             span,
             ..
         } => gradient(scene, particles, *between, span_of(scene, *slot, *span)),
+        Observer::CentroidY { slot, .. } => mass_mean(particles, *slot, |p| p.pos[1] as f64),
+        Observer::RiseVelocity { slot, .. } => mass_mean(particles, *slot, |p| p.vel[1] as f64),
+        Observer::Circularity { slot, .. } => circularity(scene, particles, *slot),
         Observer::SurfaceProfile { .. }
         | Observer::BlockEdge { .. }
         | Observer::HeadLoss { .. } => {
             unreachable!("several columns, records or the time: evaluated by `evaluate`")
         }
+    }
+}
+
+/// Mass-weighted mean of `f` over a material's moving particles (NaN without any).
+fn mass_mean(particles: &[Particle], slot: u32, f: impl Fn(&Particle) -> f64) -> f64 {
+    let (sum, mass) = (particles.iter())
+        .filter(|p| p.phase == slot)
+        .fold((0.0, 0.0), |(s, m), p| {
+            (s + p.mass as f64 * f(p), m + p.mass as f64)
+        });
+    if mass > 0.0 { sum / mass } else { f64::NAN }
+}
+
+/// Perimeter of the circle of a material's area (the sum of its particles' volumes m / rho)
+/// over the length of its outline ([`contour::perimeter`]); NaN without particles.
+pub fn circularity(scene: &Scene, particles: &[Particle], slot: u32) -> f64 {
+    let points: Vec<([f64; 2], f64)> = (particles.iter())
+        .filter(|p| p.phase == slot)
+        .map(|p| ([p.pos[0] as f64, p.pos[1] as f64], (p.mass / p.rho) as f64))
+        .collect();
+    let area: f64 = points.iter().map(|p| p.1).sum();
+    let outline = contour::perimeter(&points, scene.dx, scene.h, scene.kernel.id());
+    if outline > 0.0 {
+        2.0 * (std::f64::consts::PI * area).sqrt() / outline
+    } else {
+        f64::NAN
     }
 }
 

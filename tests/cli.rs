@@ -487,3 +487,59 @@ fn an_adapter_short_of_a_limit_is_a_clear_error() {
     let granted = sph3::gpu::check_limits(&scene, &wgpu::Limits::default(), "big").unwrap();
     assert_eq!(granted.max_storage_buffers_per_shader_stage, 8);
 }
+
+/// The bubble observers on a start state: a water disc of radius 0.25 m filled at R / dx = 20
+/// (Hysing's test case 1 at 40 particles per diameter) moving up at 0.1 m/s has its centroid
+/// at its centre, rises at 0.1 m/s and is circular within 1 %; a square's circularity is
+/// sqrt(pi) / 2 = 0.886 within 3 % (the outline rounds its corners).
+#[test]
+fn bubble_observers_read_a_disc_and_a_square() {
+    let read = |body: serde_json::Value| {
+        let mut v = case_json("hydrostatic");
+        v["domain"] = serde_json::json!({ "min": [-0.5, 0.0], "max": [0.5, 1.0] });
+        v["particle_spacing"] = serde_json::json!(0.0125);
+        v["bodies"] = serde_json::json!([body]);
+        v["walls"] = serde_json::json!([]);
+        v["observers"] = serde_json::json!([
+            { "name": "centroid", "kind": "centroid_y", "material": "water" },
+            { "name": "rise", "kind": "rise_velocity", "material": "water" },
+            { "name": "circularity", "kind": "circularity", "material": "water" }
+        ]);
+        let scene = parse_scene(&v.to_string(), "case.json").unwrap();
+        let state = sph3::snapshot::Snapshot {
+            particles: scene.particles.clone(),
+            records: Vec::new(),
+        };
+        let mut out = Vec::new();
+        for o in &scene.observers {
+            sph3::observe::evaluate(o, &scene, &state, 0.0, &mut out);
+        }
+        out
+    };
+    let circle: Vec<[f64; 2]> = (0..256)
+        .map(|k| {
+            let a = k as f64 / 256.0 * std::f64::consts::TAU;
+            [0.25 * a.cos(), 0.5 + 0.25 * a.sin()]
+        })
+        .collect();
+    let disc =
+        read(serde_json::json!({ "material": "water", "polygon": circle, "velocity": [0.0, 0.1] }));
+    eprintln!(
+        "disc: centroid {:.5} m, rise {:.6} m/s, circularity {:.4}",
+        disc[0], disc[1], disc[2]
+    );
+    assert!((disc[0] - 0.5).abs() < 1e-4, "centroid {}", disc[0]);
+    assert!((disc[1] - 0.1).abs() < 1e-6, "rise {}", disc[1]);
+    assert!((disc[2] - 1.0).abs() < 0.01, "circularity {}", disc[2]);
+    let square = read(serde_json::json!({
+        "material": "water", "rectangle": { "min": [-0.25, 0.25], "max": [0.25, 0.75] }
+    }));
+    let exact = std::f64::consts::PI.sqrt() / 2.0;
+    eprintln!("square: circularity {:.4} against {exact:.4}", square[2]);
+    assert!(
+        (square[2] / exact - 1.0).abs() < 0.03,
+        "circularity {}",
+        square[2]
+    );
+    assert_eq!(square[1], 0.0);
+}

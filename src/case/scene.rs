@@ -202,6 +202,18 @@ pub enum Observer {
         upstream: usize,
         downstream: usize,
     },
+    CentroidY {
+        name: String,
+        slot: u32,
+    },
+    RiseVelocity {
+        name: String,
+        slot: u32,
+    },
+    Circularity {
+        name: String,
+        slot: u32,
+    },
 }
 
 impl Observer {
@@ -219,7 +231,10 @@ impl Observer {
             | Observer::DarcyFlux { name, .. }
             | Observer::Heave { name, .. }
             | Observer::Gradient { name, .. }
-            | Observer::HeadLoss { name, .. } => name,
+            | Observer::HeadLoss { name, .. }
+            | Observer::CentroidY { name, .. }
+            | Observer::RiseVelocity { name, .. }
+            | Observer::Circularity { name, .. } => name,
         }
     }
 

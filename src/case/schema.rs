@@ -276,6 +276,13 @@ pub enum ObserverKind {
     /// Head loss between two head zones: the `upstream` zone's level less the `downstream`
     /// one's, m, from their schedules.
     HeadLoss,
+    /// Mass-weighted mean height of a material's particles, m.
+    CentroidY,
+    /// Mass-weighted mean vertical velocity of a material's particles, m/s.
+    RiseVelocity,
+    /// Perimeter of the circle of a material's area over the length of its outline (the level
+    /// 1/2 of its volume fraction): 1 for a disc, less for any other shape.
+    Circularity,
 }
 
 /// An observer as written in the case.

@@ -101,6 +101,9 @@ fn observer_kind_name(kind: ObserverKind) -> &'static str {
         ObserverKind::Heave => "heave",
         ObserverKind::Gradient => "gradient",
         ObserverKind::HeadLoss => "head_loss",
+        ObserverKind::CentroidY => "centroid_y",
+        ObserverKind::RiseVelocity => "rise_velocity",
+        ObserverKind::Circularity => "circularity",
     }
 }
 
@@ -923,6 +926,18 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                     downstream: zone("downstream", &spec.downstream)?,
                 }
             }
+            ObserverKind::CentroidY => Observer::CentroidY {
+                name: named("centroid_y")?,
+                slot: material_slot(true)?.expect("required"),
+            },
+            ObserverKind::RiseVelocity => Observer::RiseVelocity {
+                name: named("rise_velocity")?,
+                slot: material_slot(true)?.expect("required"),
+            },
+            ObserverKind::Circularity => Observer::Circularity {
+                name: named("circularity")?,
+                slot: material_slot(true)?.expect("required"),
+            },
         };
         let misplaced = [
             (
