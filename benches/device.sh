@@ -4,7 +4,8 @@
 # granular collapse at 10^6 (particle-steps per second, device bytes per particle, each pass's
 # share from the profile), with the adapter named. On a software GPU (lavapipe) it runs the
 # small sizes only (10^4 and 4x10^4; soil 10^4). The CPU path is timed beside the GPU at
-# 10^5 and 10^6.
+# 10^5 and 10^6. On a hardware GPU it then runs the sheet pile's ramp at dx = 5 mm through failure
+# (`benches/sheet_pile.rs`; 2.6e9 particle-steps, cut off after 180 s).
 #
 #   benches/device.sh                build here, then run (a machine with cargo and a GPU)
 #   benches/device.sh --pack DIR     build here and put the binaries, and the Vulkan loader's
@@ -27,6 +28,7 @@ build() {
     cargo build --release -q
     echo "kernels=$(cargo test --release -q --test kernels --no-run --message-format=json | exe kernels)"
     echo "throughput=$(cargo bench -q --bench throughput --no-run --message-format=json | exe throughput)"
+    echo "sheet_pile=$(cargo bench -q --bench sheet_pile --no-run --message-format=json | exe sheet_pile)"
 }
 
 case "$mode" in
@@ -36,6 +38,7 @@ case "$mode" in
     eval "$(build)"
     cp "$kernels" "$dir/kernels"
     cp "$throughput" "$dir/throughput"
+    cp "$sheet_pile" "$dir/sheet_pile"
     # The binaries read cases/ through the path they were built in.
     echo "$root" >"$dir/built_in"
     if command -v apt-get >/dev/null; then
@@ -50,6 +53,7 @@ case "$mode" in
     [ -n "$dir" ] || { echo "usage: $0 --from DIR" >&2; exit 2; }
     kernels="$dir/kernels"
     throughput="$dir/throughput"
+    sheet_pile="$dir/sheet_pile"
     built_in="$(cat "$dir/built_in")"
     if [ "$built_in" != "$root" ] && [ ! -e "$built_in/cases" ]; then
         mkdir -p "$(dirname "$built_in")"
@@ -90,6 +94,11 @@ start=$(date +%s)
     "$throughput" --profile --software-cap 40000 --gpu-only 10000000
     "$throughput" --profile --software-cap 40000 100000 1000000 10000 40000
     "$throughput" --soil --profile --software-cap 10000 1000000 10000
+    if command -v nvidia-smi >/dev/null; then
+        echo
+        echo "## Sheet pile, dx = 5 mm, through failure"
+        timeout 180 "$sheet_pile" ramp --dx 0.005 --backend gpu || echo "(cut off at 180 s)"
+    fi
     echo
     echo "wall time of this script: $(($(date +%s) - start)) s"
 } 2>&1 | tee "$report"
