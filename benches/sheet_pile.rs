@@ -9,8 +9,8 @@
 //! pressure at the tensiometer point, and where piping starts (the heave past 0.5 dx with the
 //! soil at the tensiometer point faster than 0.05 m/s); at the end of the first hold the pore
 //! pressures against the Laplace solution at every lattice point of the sand 2h from the walls
-//! and the pile. `--svg DIR` writes the ramp's time series (`sheet_pile_ramp.svg`), the heave
-//! and exit gradient against the head loss (`sheet_pile_heave.svg`) and pictures of the end
+//! and the pile. `--svg DIR` writes the ramp's time series (`sheet_pile_ramp.svg`), the heave,
+//! exit gradient and soil speed against the head loss (`sheet_pile_heave.svg`) and pictures of the end
 //! state (`sheet_pile_{speed,pressure,shear_strain_rate}.png`) there.
 //!
 //! `holds`: h / h_T = 0.8, 0.9, 1.0 and 1.1 each from rest (reached in 0.3 s, held to 1.5 s),
@@ -233,12 +233,12 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>) {
                 1000.0 * dx
             ),
             "t (s)",
-            "normalised",
+            "value",
             &[
                 line("h / h_T", &|r| r.h / h_t, &time),
-                line("heave / dx", &|r| r.heave / dx, &time),
+                line("heave (mm)", &|r| 1000.0 * r.heave, &time),
                 line("exit gradient / i_cr", &|r| r.exit / I_CR, &time),
-                line("soil speed (0.1 m/s)", &|r| r.soil_speed / 0.1, &time),
+                line("soil speed (mm/s)", &|r| 1000.0 * r.soil_speed, &time),
             ],
             [Scale::Linear, Scale::Linear],
         );
@@ -246,10 +246,11 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>) {
         let against = svg(
             &format!("Sheet pile, dx = {} mm: against the head loss", 1000.0 * dx),
             "h / h_T",
-            "normalised",
+            "value",
             &[
-                line("heave / dx", &|r| r.heave / dx, &head),
+                line("heave (mm)", &|r| 1000.0 * r.heave, &head),
                 line("exit gradient / i_cr", &|r| r.exit / I_CR, &head),
+                line("soil speed (mm/s)", &|r| 1000.0 * r.soil_speed, &head),
             ],
             [Scale::Linear, Scale::Linear],
         );
