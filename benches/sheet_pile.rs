@@ -10,8 +10,8 @@
 //! soil at the tensiometer point faster than 0.05 m/s); at the end of the first hold the pore
 //! pressures against the Laplace solution at every lattice point of the sand 2h from the walls
 //! and the pile. `--svg DIR` writes the ramp's time series (`sheet_pile_ramp.svg`), the heave,
-//! exit gradient and soil speed against the head loss (`sheet_pile_heave.svg`) and pictures of the end
-//! state (`sheet_pile_{speed,pressure,shear_strain_rate}.png`) there.
+//! exit gradient and soil speed against the head loss (`sheet_pile_heave.svg`) and pictures of
+//! the end state (`sheet_pile_{speed,pressure,shear_strain_rate}.png`) there.
 //!
 //! `holds`: h / h_T = 0.8, 0.9, 1.0 and 1.1 each from rest (reached in 0.3 s, held to 1.5 s),
 //! printing heave and speed at the end of each.
