@@ -24,9 +24,9 @@ mod common;
 use std::time::Instant;
 
 use common::case;
-use sph3::case::{Observer, Quantity, Scene};
+use sph3::case::{Quantity, Scene};
 use sph3::laplace::{Seepage, SheetPileBox, largest_exit_gradient, pressure_error};
-use sph3::observe::{evaluate, probe};
+use sph3::observe::{observed, probe};
 use sph3::output::plot::{Scale, Series, svg};
 use sph3::output::render::{render, write_png};
 use sph3::snapshot::Snapshot;
@@ -89,15 +89,6 @@ fn schedule(h_t: f64, steps: &[(f64, f64)], rise: f64) -> (Vec<[f64; 2]>, Vec<(f
     (points, ends)
 }
 
-fn observed(scene: &Scene, state: &Snapshot, t: f64, name: &str) -> f64 {
-    let obs: &Observer = (scene.observers.iter())
-        .find(|o| o.name() == name)
-        .unwrap_or_else(|| panic!("no observer `{name}`"));
-    let mut out = Vec::new();
-    evaluate(obs, scene, state, t, &mut out);
-    out[0]
-}
-
 /// The readings of one snapshot.
 #[derive(Clone, Copy)]
 struct Reading {
@@ -114,9 +105,9 @@ fn read(scene: &Scene, state: &Snapshot, t: f64) -> Reading {
     let ps = &state.particles;
     Reading {
         t,
-        h: observed(scene, state, t, "head_loss"),
-        heave: observed(scene, state, t, "heave"),
-        exit: observed(scene, state, t, "exit_gradient"),
+        h: observed(scene, state, t, "head_loss").unwrap(),
+        heave: observed(scene, state, t, "heave").unwrap(),
+        exit: observed(scene, state, t, "exit_gradient").unwrap(),
         soil_speed: probe(scene, ps, Some(SOIL), Quantity::Speed, TENSIOMETER),
         water_speed: probe(scene, ps, Some(WATER), Quantity::Speed, TENSIOMETER),
         p: probe(scene, ps, Some(WATER), Quantity::Pressure, TENSIOMETER),

@@ -53,6 +53,15 @@ pub fn evaluate(obs: &Observer, scene: &Scene, state: &Snapshot, t: f64, out: &m
     }
 }
 
+/// The first column of the scene's observer named `name` on a snapshot taken at time `t`, or
+/// None where the scene has no such observer.
+pub fn observed(scene: &Scene, state: &Snapshot, t: f64, name: &str) -> Option<f64> {
+    let obs = scene.observers.iter().find(|o| o.name() == name)?;
+    let mut out = Vec::new();
+    evaluate(obs, scene, state, t, &mut out);
+    out.first().copied()
+}
+
 /// Value of a one-column observer.
 fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
     let moving = |slot: Option<u32>| {

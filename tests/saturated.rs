@@ -1,7 +1,7 @@
 //! Saturated soil: the soil-water drag of Eq. (7) against its closed forms, on both backends.
 
 mod common;
-use common::observed;
+use sph3::observe::observed;
 
 use sph3::buffers::Buf;
 use sph3::case::Quantity;
@@ -201,7 +201,7 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
         let (s_rms, s_max, s_n) = rms_max(&stress);
         let (p_rms, p_max, p_n) = rms_max(&pore);
         // The case's probe of the skeleton's sigma_yy at 0.15 m depth, from the soil records.
-        let syy = observed(&scene, &state, sim.time(), "syy:sand@0.2,0.05");
+        let syy = observed(&scene, &state, sim.time(), "syy:sand@0.2,0.05").unwrap();
         let probe_err = (syy + gamma_b * (depth - 0.05)) / (gamma_b * depth);
         let moved = surface_height(&scene, ps, SOIL, 0.2) - surface0;
         let top_speed = (ps.iter())
@@ -336,8 +336,8 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
         let state = sim.snapshot().unwrap();
         let ps = &state.particles;
         let (q, i) = (
-            observed(&scene, &state, sim.time(), "flux"),
-            observed(&scene, &state, sim.time(), "gradient"),
+            observed(&scene, &state, sim.time(), "flux").unwrap(),
+            observed(&scene, &state, sim.time(), "gradient").unwrap(),
         );
         let darcy = q / (K * i) - 1.0;
         // Heads across the width at heights through the sand's body; their best line.
@@ -363,7 +363,7 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
         let (base, top) = (mean_head(0.03), mean_head(0.175));
         let drag = drag_on_soil_above(&scene, ps, 0.03) / (RHO_W * G * (base - top) * width) - 1.0;
         let held = (head_at(&scene, ps, [0.05, 0.01]) - level) / (level - top);
-        let heave = observed(&scene, &state, sim.time(), "heave");
+        let heave = observed(&scene, &state, sim.time(), "heave").unwrap();
         eprintln!(
             "{backend:?}: q = {q:.4e} m/s, i = {i:.4} ({:.3} i_cr), q / (k i) - 1 = {:+.2} %; \
              pore pressure off its line by at most {:.2} % of its drop; drag over gamma_w dh \
@@ -417,8 +417,8 @@ fn quick_condition_heaves_at_the_critical_gradient() {
             sim.advance_to(t)
                 .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
             let state = sim.snapshot().unwrap();
-            let i = observed(&scene, &state, sim.time(), "gradient") / i_cr;
-            let heave = observed(&scene, &state, sim.time(), "heave");
+            let i = observed(&scene, &state, sim.time(), "gradient").unwrap() / i_cr;
+            let heave = observed(&scene, &state, sim.time(), "heave").unwrap();
             if i < 0.95 {
                 below = below.max(heave);
             }

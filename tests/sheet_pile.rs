@@ -4,9 +4,9 @@
 
 mod common;
 
-use common::observed;
 use sph3::Simulation;
 use sph3::laplace::{Seepage, SheetPileBox, largest_exit_gradient, pressure_error, pressure_field};
+use sph3::observe::observed;
 
 const DX: f64 = 0.01;
 const DOWNSTREAM_LEVEL: f64 = 0.48;
@@ -51,10 +51,10 @@ fn seepage_under_the_pile_matches_the_laplace_solution() {
                 .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
             let state = sim.snapshot().unwrap();
             let ps = &state.particles;
-            let held = observed(&scene, &state, sim.time(), "head_loss");
+            let held = observed(&scene, &state, sim.time(), "head_loss").unwrap();
             let (max, rms, n) = pressure_error(&laplace, &scene, ps, [h, DOWNSTREAM_LEVEL], clear);
             let (x_max, i_max, i_pile) = largest_exit_gradient(&laplace, &scene, ps);
-            let heave = observed(&scene, &state, sim.time(), "heave");
+            let heave = observed(&scene, &state, sim.time(), "heave").unwrap();
             eprintln!(
                 "{backend:?}: h = {held:.4} m; pore pressure against Laplace at {n} points: max \
                  {:.2} %, RMS {:.2} % of rho_w g h; exit gradient largest at x = {x_max:.3} \
@@ -79,7 +79,7 @@ fn seepage_under_the_pile_matches_the_laplace_solution() {
         };
         // Against the CPU path's pressures at 0.1 s: the same measure, each backend's field
         // against the Laplace solution for the level then held, differenced point by point.
-        let h_then = observed(&scene, &state, 0.1, "head_loss");
+        let h_then = observed(&scene, &state, 0.1, "head_loss").unwrap();
         let field = |ps| pressure_field(&laplace, &scene, ps, [h_then, DOWNSTREAM_LEVEL], clear);
         let (a, b) = (field(&cpu.particles), field(&state.particles));
         let off = a

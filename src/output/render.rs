@@ -214,19 +214,20 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
         let c = column.as_ref()?;
         (is_moving(p.phase) && c.phase.is_none_or(|ph| ph == p.phase)).then(|| c.values[i])
     };
-    let (lo, hi) = colour_range((0..particles.len()).filter_map(value).collect());
+    let values: Vec<Option<f32>> = (0..particles.len()).map(value).collect();
+    let (lo, hi) = colour_range(values.iter().flatten().copied().collect());
     let span = if hi > lo { hi - lo } else { 1.0 };
     let r = 0.5 * scene.dx * scale;
     // The particles that carry the field last, so that a layer without it (the pore water
     // over a soil's strain rate) does not hide it.
     let (carrying, rest): (Vec<usize>, Vec<usize>) =
-        (0..particles.len()).partition(|&i| value(i).is_some());
+        (0..particles.len()).partition(|&i| values[i].is_some());
     for i in rest.into_iter().chain(carrying) {
         let p = &particles[i];
         if !(is_moving(p.phase) || is_wall(p.phase)) {
             continue;
         }
-        let c = match value(i) {
+        let c = match values[i] {
             Some(v) => ramp(((v - lo) / span).clamp(0.0, 1.0)),
             None => material_colour(p.phase),
         };

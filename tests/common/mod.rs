@@ -121,13 +121,3 @@ pub fn check_vtu(bytes: &[u8], n: usize) {
         }
     }
 }
-
-/// The value of the scene's observer `name` on a snapshot taken at time `t`.
-pub fn observed(scene: &sph3::Scene, state: &sph3::snapshot::Snapshot, t: f64, name: &str) -> f64 {
-    let obs = (scene.observers.iter())
-        .find(|o| o.name() == name)
-        .unwrap_or_else(|| panic!("no observer `{name}`"));
-    let mut out = Vec::new();
-    sph3::observe::evaluate(obs, scene, state, t, &mut out);
-    out[0]
-}
