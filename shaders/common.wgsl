@@ -104,11 +104,11 @@ struct Params {
     materials: array<MaterialParams, 3>,
     domain_max: vec2<f32>,
     opaque_zero: u32,
-    dt_viscous: f32,
+    dt_limit: f32,
     open_sides: u32,
     n_heads: u32,
-    _pad1: u32,
-    _pad2: u32,
+    background_pressure: f32,
+    surface_tension: f32,
 }
 
 struct Health {
@@ -141,6 +141,10 @@ fn chunk_done() -> bool {
 
 fn is_wall(phase: u32) -> bool {
     return phase - WALL_FREE_SLIP < 2u;
+}
+
+fn is_fluid(phase: u32) -> bool {
+    return phase == WATER || phase == AIR;
 }
 
 fn is_moving(phase: u32) -> bool {
@@ -193,12 +197,13 @@ fn kernel_grad(r: f32, inv_r: f32, inv_h: f32, norm_h: f32, kind: u32) -> f32 {
     return dw * inv_r;
 }
 
-// Tait equation of state, gamma = 7 (powers by multiplication, identical on CPU).
+// Tait equation of state, gamma = 7 (powers by multiplication, identical on CPU), plus the
+// scene's background pressure.
 fn eos_pressure(rho: f32, m: MaterialParams) -> f32 {
     let x = rho / m.rho0;
     let x2 = x * x;
     let x4 = x2 * x2;
-    return m.stiffness * (x4 * x2 * x - 1.0);
+    return m.stiffness * (x4 * x2 * x - 1.0) + params.background_pressure;
 }
 
 // d rho / d(g . r) at rest between densities rho_a and rho_b: rho / c^2 at their mean density,
@@ -220,7 +225,7 @@ fn pow5(x: f32) -> f32 {
 
 // Inverse of the Tait equation: density giving pressure p.
 fn eos_density(p: f32, m: MaterialParams) -> f32 {
-    return m.rho0 * pow(max(p / m.stiffness + 1.0, 1e-6), 1.0 / 7.0);
+    return m.rho0 * pow(max((p - params.background_pressure) / m.stiffness + 1.0, 1e-6), 1.0 / 7.0);
 }
 
 // Cell coordinates of a position, clamped to the grid.

@@ -1,6 +1,8 @@
-// Density: the continuity rate (with hydrostatically corrected delta-SPH diffusion, so a tank at
-// rest does not drift; it is off between pore-water pairs, where it would add a diffusive flux
-// of its own to Darcy's: delta h c0 g / (c0^2 k) = 2.5x it for Toyoura sand), evaluated with the kicked velocities v(n+1/2) so density and velocity
+// Density: the continuity rate (over walls, the particle's own material and, for water and air,
+// the other fluid; with hydrostatically corrected delta-SPH diffusion within a material, so a
+// tank at rest does not drift; it is off between pore-water pairs, where it would add a
+// diffusive flux of its own to Darcy's: delta h c0 g / (c0^2 k) = 2.5x it for Toyoura sand),
+// evaluated with the kicked velocities v(n+1/2) so density and velocity
 // advance symplectically; and the paper's Eq. (5), a per-material Shepard-normalised summation
 // (each neighbour's density carried to r_i along the hydrostatic gradient, so one-sided sums at
 // walls and the surface stay unbiased) applied every `filter_interval` steps, which
@@ -49,7 +51,10 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
             }
             let pj = particles[j];
             let wall_j = is_wall(pj.phase);
-            if (!wall_j && pj.phase != pi.phase) {
+            let own = pj.phase == pi.phase;
+            // A fluid's velocity divergence takes the other fluid's particles too (the
+            // interface moves with both); soil and water stay on their own layers.
+            if (!wall_j && !own && !(is_fluid(pi.phase) && is_fluid(pj.phase))) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -67,7 +72,8 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
                 vj = vec2<f32>(0.0);
             }
             drho += pi.rho * vol_j * (s * dot(pi.vel - vj, r));
-            if (!wall_j && mat.delta > 0.0 && !pore_i && !is_pore(j)) {
+            // Diffusion within one material only: the density jumps at an interface.
+            if (own && mat.delta > 0.0 && !pore_i && !is_pore(j)) {
                 // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
                 // rho_j)^5 so that its division joins the one by r^2 + eps.
                 let s5 = pow5(pi.rho + pj.rho);

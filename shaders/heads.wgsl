@@ -57,7 +57,8 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     }
     let mat = params.materials[WATER];
     let level = head.level + head.rate * control.elapsed;
-    let pressure = max(mat.rho0 * length(params.gravity) * (level - pi.pos.y), 0.0);
+    let pressure = max(mat.rho0 * length(params.gravity) * (level - pi.pos.y), 0.0)
+        + params.background_pressure;
     let rho = eos_density(pressure, mat);
     particles[i].rho = rho;
     particles[i].p = pressure;

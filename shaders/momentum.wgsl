@@ -1,7 +1,8 @@
 // Momentum (the paper's Eq. 6): `momentum` for water and air with sigma = -p I, Monaghan's
-// artificial viscosity between fluid particles and the laminar (Morris) viscosity of the
-// material, `soil_momentum` for soil with its full stress tensor plus the artificial stress,
-// each over its own particles; a saturated soil adds its buoyancy. Walls contribute their
+// artificial viscosity between particles of one fluid and the laminar (Morris) viscosity of the
+// material; between water and air the volume form of Hu & Adams (2006), stable at a density
+// ratio of 1000. `soil_momentum` for soil with its full stress tensor plus the artificial
+// stress, over its own particles; a saturated soil adds its buoyancy. Walls contribute their
 // extrapolated pressure or stress; no-slip walls carry the fluid's laminar viscosity, free-slip
 // walls no viscous share. Mass-proportional damping where a material asks.
 
@@ -134,6 +135,7 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
     let visc_coef = 2.0 * (-mat.alpha * mat.c0 * sup.h);
     let lam_coef = 2.0 * mat.viscosity / pi.rho;
     let p_over_rho2_i = pi.p / (pi.rho * pi.rho);
+    let vol_i = pi.mass / pi.rho;
     var acc = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
@@ -144,7 +146,8 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
                 continue;
             }
             let pj = particles[j];
-            if (!is_wall(pj.phase) && pj.phase != pi.phase) {
+            let wall_j = is_wall(pj.phase);
+            if (!wall_j && !is_fluid(pj.phase)) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -156,13 +159,37 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
             let s = kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
             let grad = r * s;
             let v = pi.vel - pj.vel;
-            let wall_j = is_wall(pj.phase);
+            let vol_j = pj.mass / pj.rho;
+            if (!wall_j && pj.phase != pi.phase) {
+                // The other fluid (Hu & Adams 2006): (V_i^2 + V_j^2) / m_i times the pair's
+                // density-weighted pressure (rho_j p_i + rho_i p_j) / (rho_i + rho_j) and
+                // harmonic-mean viscosity 2 mu_i mu_j / (mu_i + mu_j); no artificial viscosity.
+                let vv = (vol_i * vol_i + vol_j * vol_j) / pi.mass;
+                let p_ij = (pj.rho * pi.p + pi.rho * pj.p) / (pi.rho + pj.rho);
+                let mu_j = params.materials[pj.phase].viscosity;
+                let mu_sum = mat.viscosity + mu_j;
+                var mu_ij = 0.0;
+                if (mu_sum > 0.0) {
+                    mu_ij = 2.0 * mat.viscosity * mu_j / mu_sum;
+                }
+                acc -= vv * p_ij * grad;
+                acc += vv * mu_ij * (r2 * s) / (r2 + sup.eps) * v;
+                continue;
+            }
+            // A wall meets the fluid as the fluid at the wall's pressure: its density in i's
+            // material, with its own volume.
+            var rho_j = pj.rho;
+            var m_j = pj.mass;
+            if (wall_j) {
+                rho_j = eos_density(pj.p, mat);
+                m_j = rho_j * vol_j;
+            }
             // Artificial viscosity, -alpha c0 mu / rho_mean with mu = h min(vr, 0) / (r^2 + eps):
             // approaching pairs only, without a branch. On a wall pair it takes the particle's
             // velocity along the wall's normal n only, vr = (v_i . n)(r . n): it damps the
             // approach to the wall, not the flow along it (that is the laminar term's). The
             // division 1 / ((r^2 + eps) (rho_i + rho_j)) serves it and the laminar term.
-            let rho_sum = pi.rho + pj.rho;
+            let rho_sum = pi.rho + rho_j;
             let d = 1.0 / ((r2 + sup.eps) * rho_sum);
             var vr = dot(v, r);
             if (wall_j) {
@@ -171,13 +198,12 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
             }
             vr = min(vr, 0.0);
             let visc = visc_coef * vr * d;
-            let p_over_rho2_j = pj.p / (pj.rho * pj.rho);
-            acc -= pj.mass * (p_over_rho2_i + p_over_rho2_j + visc) * grad;
+            let p_over_rho2_j = pj.p / (rho_j * rho_j);
+            acc -= m_j * (p_over_rho2_i + p_over_rho2_j + visc) * grad;
             // Laminar viscosity (Morris et al. 1997): m_j (mu_i + mu_j) (r . grad W) v_ij /
             // (rho_i rho_j (r^2 + eps)) with r . grad W = r^2 s, written as V_j (2 mu / rho_i)
             // r^2 s (rho_i + rho_j) d; a no-slip wall carries the mirrored fluid velocity and
             // the fluid's viscosity, a free-slip wall none.
-            let vol_j = pj.mass / pj.rho;
             var lam = vol_j * lam_coef * (r2 * s) * rho_sum * d;
             if (pj.phase == WALL_FREE_SLIP) {
                 lam = 0.0;

@@ -71,7 +71,7 @@ fn dt_final(@builtin(local_invocation_index) lid: u32) {
         if (step_dt >= BIG) {
             step_dt = params.cfl * params.h / params.materials[0].c0;
         }
-        step_dt = min(step_dt, params.dt_viscous);
+        step_dt = min(step_dt, params.dt_limit);
         if (chunk_done()) {
             step_dt = 0.0;
         } else {

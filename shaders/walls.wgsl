@@ -14,10 +14,6 @@
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(6) var<storage, read_write> soil: array<Soil>;
 
-fn is_fluid(phase: u32) -> bool {
-    return phase == WATER || phase == AIR;
-}
-
 @compute @workgroup_size(WG)
 fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = dispatch_index(gid, nwg);

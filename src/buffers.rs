@@ -25,6 +25,8 @@ pub enum Count {
     Records(RecordKind),
     /// One per particle in a scene whose soil and water exchange drag, else a single one.
     Coupled,
+    /// One per particle in a scene with surface tension, else a single one.
+    Capillary,
     /// One per head zone (at least one).
     Heads,
 }
@@ -47,6 +49,8 @@ pub struct Sizes {
     pub records: Vec<RecordKind>,
     /// Whether its soil and water exchange drag (`Scene::drag`).
     pub coupled: bool,
+    /// Whether its water-air interface carries surface tension (`Scene::has_surface_tension`).
+    pub capillary: bool,
     /// Head zones.
     pub heads: usize,
 }
@@ -63,6 +67,8 @@ impl Sizes {
             Count::Records(_) => 1,
             Count::Coupled if self.coupled => self.particles,
             Count::Coupled => 1,
+            Count::Capillary if self.capillary => self.particles,
+            Count::Capillary => 1,
             Count::Heads => self.heads,
         }
         .max(1)
@@ -179,6 +185,8 @@ buffers! {
         Heads heads: [Head] = Count::Heads;
         /// Each soil and water particle's own-layer sum of V W (`own_volume_sum`).
         OwnVolume own_volume: [f32] = Count::Coupled;
+        /// Each fluid particle's gradient of the other fluid's colour (`colour_gradient`).
+        ColourGrad colour_grad: [[f32; 2]] = Count::Capillary;
     }
 }
 

@@ -87,13 +87,13 @@ pub fn lattice_sum(dx: f32, h: f32, kind: u32) -> f32 {
     (sum * (dx * dx) as f64) as f32
 }
 
-/// Tait equation of state, gamma = 7.
+/// Tait equation of state, gamma = 7, plus the background pressure `background`.
 #[inline]
-pub fn eos_pressure(rho: f32, m: &MaterialParams) -> f32 {
+pub fn eos_pressure(rho: f32, m: &MaterialParams, background: f32) -> f32 {
     let x = rho / m.rho0;
     let x2 = x * x;
     let x4 = x2 * x2;
-    m.stiffness * (x4 * x2 * x - 1.0)
+    m.stiffness * (x4 * x2 * x - 1.0) + background
 }
 
 /// d rho / d(g . r) of a fluid at rest between two particles of densities `rho_a` and `rho_b`:
@@ -119,10 +119,13 @@ pub fn pow5(x: f32) -> f32 {
     x2 * x2 * x
 }
 
-/// Inverse Tait equation: the density at pressure `p`.
+/// Inverse of [`eos_pressure`]: the density at pressure `p`.
 #[inline]
-pub fn eos_density(p: f32, m: &MaterialParams) -> f32 {
-    m.rho0 * (p / m.stiffness + 1.0).max(1e-6).powf(1.0 / 7.0)
+pub fn eos_density(p: f32, m: &MaterialParams, background: f32) -> f32 {
+    m.rho0
+        * ((p - background) / m.stiffness + 1.0)
+            .max(1e-6)
+            .powf(1.0 / 7.0)
 }
 
 /// Cell coordinates of a position, clamped to the grid.

@@ -1,6 +1,7 @@
 //! Command-line interface: `sph3 run CASE.json [--backend gpu|cpu] [--out DIR] [--end-time T]
 //! [--no-frames] [--profile] [--render FIELD[,FIELD...]] [-q]` and `sph3 check CASE.json`.
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -132,51 +133,8 @@ fn main() -> ExitCode {
             Ok(())
         }),
         Command::Check { case } => load(&case, true).map(|s| {
-            println!(
-                "{}: {} moving particles {:?}, {} wall particles, dx = {} m, h = {} m",
-                s.name,
-                s.moving_count(),
-                s.material_counts(),
-                s.wall_count,
-                s.dx,
-                s.h
-            );
-            for m in s.materials.iter().flatten() {
-                print!(
-                    "  {}: {:?}, rho0 {} kg/m^3, sound speed {:.3} m/s, viscosity alpha {}",
-                    m.name, m.kind, m.rho0, m.c0, m.alpha
-                );
-                match &m.soil {
-                    Some(soil) => println!(
-                        ", K {:.4e} Pa, G {:.4e} Pa (nu {:.3}), phi {} deg (alpha_phi {:.4}), \
-                         cohesion {} Pa (k_c {:.4e}), psi {} deg, {:?} initial stress, K0 {:.3}",
-                        soil.bulk,
-                        soil.shear,
-                        soil.poisson(),
-                        soil.friction_deg,
-                        soil.alpha_phi(),
-                        soil.cohesion,
-                        soil.k_c(),
-                        soil.dilatancy_deg,
-                        soil.initial_stress,
-                        soil.k0
-                    ),
-                    None => println!(", delta {}", m.delta),
-                }
-            }
-            let needs = sph3::memory::needs(&s);
-            println!(
-                "  memory: about {} on the CPU path; {} of device memory and {} of host memory on \
-                 a GPU; {}",
-                human(needs.cpu),
-                human(needs.device),
-                human(needs.host),
-                sph3::memory::available()
-                    .map_or("this machine's free memory is unknown".into(), |m| format!(
-                        "this machine has {} available",
-                        human(m)
-                    ))
-            );
+            // A closed pipe (`sph3 check case.json | head`) is not an error.
+            let _ = std::io::stdout().write_all(check_report(&s).as_bytes());
         }),
     };
     match result {
@@ -186,4 +144,66 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// What `check` prints: the scene's particles, materials, interfaces and memory.
+fn check_report(s: &sph3::Scene) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{}: {} moving particles {:?}, {} wall particles, dx = {} m, h = {} m",
+        s.name,
+        s.moving_count(),
+        s.material_counts(),
+        s.wall_count,
+        s.dx,
+        s.h
+    );
+    for m in s.materials.iter().flatten() {
+        let _ = write!(
+            out,
+            "  {}: {:?}, rho0 {} kg/m^3, sound speed {:.3} m/s, viscosity alpha {}",
+            m.name, m.kind, m.rho0, m.c0, m.alpha
+        );
+        let _ = match &m.soil {
+            Some(soil) => writeln!(
+                out,
+                ", K {:.4e} Pa, G {:.4e} Pa (nu {:.3}), phi {} deg (alpha_phi {:.4}), \
+                 cohesion {} Pa (k_c {:.4e}), psi {} deg, {:?} initial stress, K0 {:.3}",
+                soil.bulk,
+                soil.shear,
+                soil.poisson(),
+                soil.friction_deg,
+                soil.alpha_phi(),
+                soil.cohesion,
+                soil.k_c(),
+                soil.dilatancy_deg,
+                soil.initial_stress,
+                soil.k0
+            ),
+            None => writeln!(out, ", viscosity {} Pa s, delta {}", m.viscosity, m.delta),
+        };
+    }
+    if s.surface_tension > 0.0 || s.background_pressure > 0.0 {
+        let _ = writeln!(
+            out,
+            "  interfaces: surface tension {} N/m (water-air), background pressure {} Pa",
+            s.surface_tension, s.background_pressure
+        );
+    }
+    let needs = sph3::memory::needs(s);
+    let _ = writeln!(
+        out,
+        "  memory: about {} on the CPU path; {} of device memory and {} of host memory on a GPU; \
+         {}",
+        human(needs.cpu),
+        human(needs.device),
+        human(needs.host),
+        sph3::memory::available().map_or(
+            "this machine's free memory is unknown".into(),
+            |m| format!("this machine has {} available", human(m))
+        )
+    );
+    out
 }

@@ -73,10 +73,11 @@ pub fn params_for(scene: &Scene) -> Params {
         materials,
         domain_max: [scene.domain.max[0] as f32, scene.domain.max[1] as f32],
         opaque_zero: 0,
-        dt_viscous: scene.viscous_dt_limit() as f32,
+        dt_limit: scene.dt_limit() as f32,
         open_sides: scene.open_sides(),
         n_heads: scene.heads.len() as u32,
-        _pad: [0; 2],
+        background_pressure: scene.background_pressure as f32,
+        surface_tension: scene.surface_tension as f32,
     }
 }
 
@@ -107,6 +108,7 @@ pub fn sizes_for(scene: &Scene, params: &Params) -> Sizes {
         partials: params.n_partials as usize,
         records: scene.records.iter().map(|set| set.kind).collect(),
         coupled: scene.drag(),
+        capillary: scene.has_surface_tension(),
         heads: scene.heads.len(),
     }
 }

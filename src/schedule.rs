@@ -76,6 +76,9 @@ fn drag(s: &Scene) -> bool {
 fn heads(s: &Scene) -> bool {
     !s.heads.is_empty() && s.has(WATER)
 }
+fn capillary(s: &Scene) -> bool {
+    s.has_surface_tension()
+}
 fn walls_and_fluid(s: &Scene) -> bool {
     s.wall_count > 0 && fluid(s)
 }
@@ -182,6 +185,26 @@ pub static STEP: &[PassDef] = &[
         ],
         twin: cpu::momentum::soil_momentum,
         when: soil,
+    },
+    PassDef {
+        name: "colour_gradient",
+        shader: "surface",
+        over: Over::Fluid,
+        binds: &[
+            Params, Control, Particles, CellCount, CellStart, Sorted, ColourGrad,
+        ],
+        twin: cpu::surface::colour_gradient,
+        when: capillary,
+    },
+    PassDef {
+        name: "surface_tension",
+        shader: "surface",
+        over: Over::Fluid,
+        binds: &[
+            Params, Control, Particles, Rates, CellCount, CellStart, Sorted, ColourGrad,
+        ],
+        twin: cpu::surface::surface_tension,
+        when: capillary,
     },
     PassDef {
         name: "dt_partial",

@@ -14,7 +14,7 @@ pub const MATERIAL_SLOTS: usize = 3;
 pub const WATER: u32 = 0;
 /// Material slot of soil: elasto-plastic, with a full stress tensor in its [`Soil`] record.
 pub const SOIL: u32 = 1;
-/// Material slot of air (reserved: its passes land with the air model).
+/// Material slot of air: a light fluid, immiscible with water.
 pub const AIR: u32 = 2;
 /// The order in which a scene stores its moving particles, after the walls: material by
 /// material, so that each material, and the fluids (water and air) together, are one range.
@@ -43,6 +43,12 @@ pub const REMOVED: u32 = 5;
 #[inline(always)]
 pub fn is_wall(phase: u32) -> bool {
     phase.wrapping_sub(WALL_FREE_SLIP) < 2
+}
+
+/// True for the fluid particles: water and air.
+#[inline(always)]
+pub fn is_fluid(phase: u32) -> bool {
+    phase == WATER || phase == AIR
 }
 
 /// True for the particles of a material (not walls, not removed ones).
@@ -202,16 +208,21 @@ pub struct Params {
     /// Always 0. XORed into the bits of a drifted position so that no shader compiler may
     /// fold the compensation d - ((x + d) - x) to zero (lavapipe does, without it).
     pub opaque_zero: u32,
-    /// Viscous step limit 0.125 h^2 / nu of the most viscous material present (s; a large
-    /// number without one).
-    pub dt_viscous: f32,
+    /// The scene's constant step limit, s: the viscous 0.125 h^2 / nu of the most viscous
+    /// material and the capillary 0.25 sqrt(rho h^3 / (2 pi sigma)) (a large number without
+    /// either).
+    pub dt_limit: f32,
     /// The sides of the domain through which a leaving particle is removed (`drift`), bits
     /// `OPEN_LEFT`, `OPEN_RIGHT`, `OPEN_BOTTOM`, `OPEN_TOP`; through the others it stays, and the
     /// health check stops the run.
     pub open_sides: u32,
     /// Head zones in the `heads` buffer.
     pub n_heads: u32,
-    pub _pad: [u32; 2],
+    /// Background pressure p_b of the fluids' equation of state, Pa (0 unless a closed
+    /// multiphase scene asks for it against the tensile instability).
+    pub background_pressure: f32,
+    /// Surface tension coefficient of the water-air interface, N/m (0: no surface tension).
+    pub surface_tension: f32,
 }
 
 /// The range a pass runs over, `start..end` of the particles (or of the cells, for the cell

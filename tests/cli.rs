@@ -99,14 +99,45 @@ fn unknown_material_is_named() {
     assert_mentions(&msg, &["observers[0].material", "mud"]);
 }
 
+/// The multiphase fields name themselves when wrong: surface tension pairs, coefficients, the
+/// background pressure, circles.
+#[test]
+fn bad_interfaces_are_named() {
+    let bubble = |edit: fn(&mut serde_json::Value)| error_in("rising_bubble", edit);
+    let msg = bubble(|v| v["surface_tension"][0]["between"][1] = serde_json::json!("foam"));
+    assert_mentions(&msg, &["surface_tension[0].between[1]", "foam"]);
+    let msg = bubble(|v| v["surface_tension"][0]["between"][1] = serde_json::json!("liquid"));
+    assert_mentions(&msg, &["surface_tension[0].between", "water and air"]);
+    let msg = bubble(|v| v["surface_tension"][0]["coefficient"] = serde_json::json!(-1.0));
+    assert_mentions(&msg, &["surface_tension[0].coefficient", "-1"]);
+    let msg = bubble(|v| {
+        let again = v["surface_tension"][0].clone();
+        v["surface_tension"].as_array_mut().unwrap().push(again)
+    });
+    assert_mentions(&msg, &["surface_tension[1].between", "already"]);
+    let msg = bubble(|v| v["background_pressure"] = serde_json::json!(-5.0));
+    assert_mentions(&msg, &["background_pressure", "-5"]);
+    let msg = bubble(|v| v["bodies"][0]["circle"]["radius"] = serde_json::json!(0.0));
+    assert_mentions(&msg, &["bodies[0].circle.radius", "0"]);
+    let msg = bubble(|v| {
+        v["bodies"][0]["rectangle"] = serde_json::json!({ "min": [0, 0], "max": [1, 1] })
+    });
+    assert_mentions(&msg, &["bodies[0]", "exactly one shape", "circle"]);
+}
+
 #[test]
 fn typos_and_bad_kinds_are_named() {
     let msg = error_after(|v| v["run"]["end_tme"] = serde_json::json!(1.0));
     assert_mentions(&msg, &["run", "end_tme"]);
     let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("lava"));
     assert_mentions(&msg, &["materials.water.kind", "lava"]);
-    let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("air"));
-    assert_mentions(&msg, &["materials.water.kind", "air", "not available"]);
+    let msg = error_in("granular_collapse", |v| {
+        v["materials"]["gas"] = serde_json::json!({ "kind": "air", "density": 1.2 })
+    });
+    assert_mentions(
+        &msg,
+        &["materials.gas.kind", "air with soil", "not available"],
+    );
     let msg = error_after(|v| v["run"]["cfl"] = serde_json::json!(4.5));
     assert_mentions(&msg, &["run.cfl", "4.5"]);
     let msg = error_after(|v| v["bodies"][0]["velocity"] = serde_json::json!([1.0]));

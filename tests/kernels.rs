@@ -32,7 +32,7 @@ fn random_state(domain_max: Option<[f64; 2]>, kernel: &str) -> (sph3::Scene, Cpu
     let mats = cpu.state.buf.params.materials;
     let (particles, dx) = (&mut cpu.state.buf.particles, scene.dx as f32);
     jitter(particles, dx, &mut common::Lcg(7), |_, p, _| {
-        p.p = eos_pressure(p.rho, &mats[p.phase as usize]);
+        p.p = eos_pressure(p.rho, &mats[p.phase as usize], 0.0);
     });
     hash_then(&mut cpu, 1e-5, &["wall_state", "momentum", "continuity"]);
     (scene, cpu)
@@ -495,7 +495,7 @@ fn soil_state() -> (sph3::Scene, CpuBackend) {
             }
             p.p = s.mean_pressure();
         } else {
-            p.p = eos_pressure(p.rho, &mats[p.phase as usize]);
+            p.p = eos_pressure(p.rho, &mats[p.phase as usize], 0.0);
         }
     });
     // Some particles left the domain: removed, outside it, at rest, in their slots.
@@ -696,29 +696,77 @@ const INTEGER_BUFFERS: [Buf; 5] = [
     Buf::Sorted,
 ];
 
+/// A water-air state with surface tension: Hysing's bubble at 10 particles per diameter and a
+/// second, smaller bubble against the free-slip side wall, in a closed tank under a background
+/// pressure, jittered, with some particles removed; hashed, walls updated, accelerations of a
+/// step written.
+fn bubble_state() -> (sph3::Scene, CpuBackend) {
+    let scene = common::case_with("rising_bubble", |v| {
+        v["particle_spacing"] = serde_json::json!(0.025);
+        v["bodies"].as_array_mut().unwrap().insert(
+            0,
+            serde_json::json!({
+                "material": "bubble", "circle": { "center": [0.08, 1.2], "radius": 0.1 },
+                "hydrostatic": true, "level": 2.0
+            }),
+        );
+    });
+    let mut cpu = CpuBackend::new(&scene);
+    let params = cpu.state.buf.params;
+    let (particles, dx) = (&mut cpu.state.buf.particles, scene.dx as f32);
+    jitter(particles, dx, &mut common::Lcg(13), |_, p, _| {
+        let mat = &params.materials[p.phase as usize];
+        p.p = eos_pressure(p.rho, mat, params.background_pressure);
+    });
+    for (k, p) in cpu.state.buf.particles[scene.wall_count..]
+        .iter_mut()
+        .enumerate()
+    {
+        if k % 97 == 5 {
+            (p.phase, p.pos, p.vel) = (REMOVED, [-0.05, 0.3 + 0.01 * (k % 3) as f32], [0.0; 2]);
+        }
+    }
+    hash_then(&mut cpu, 1e-4, &["wall_state", "momentum"]);
+    (scene, cpu)
+}
+
 /// Every pass of the registry, run on both backends through one step (and a health check) of
-/// a mixed soil-water state, each from the state the passes before it left: each buffer its
-/// entry point writes (by naga's reflection) agrees with the twin's, words bit for bit or floats
-/// within 2e-4 of the buffer's scale. A pass added to the registry is compared here without a
-/// test of its own.
+/// a mixed soil-water state and of a water-air state with surface tension (between them they
+/// run every pass), each from the state the passes before it left: each buffer its entry point
+/// writes (by naga's reflection) agrees with the twin's, words bit for bit or floats within
+/// 2e-4 of the buffer's scale. A pass added to the registry is compared here without a test of
+/// its own.
 #[test]
 fn every_registry_pass_matches_its_twin() {
-    let Some(ctx) = common::gpu() else {
-        return;
-    };
-    let (scene, mut cpu) = soil_state();
+    let mut covered = std::collections::HashSet::new();
+    for (scene, cpu) in [soil_state(), bubble_state()] {
+        let Some(adapter) = common::gpu() else {
+            return;
+        };
+        covered.extend(step_matches_its_twins(adapter, &scene, cpu));
+    }
+    let missing: Vec<_> = (sph3::schedule::all())
+        .filter(|p| !covered.contains(p.name))
+        .map(|p| p.name)
+        .collect();
+    assert!(missing.is_empty(), "passes neither state runs: {missing:?}");
+}
+
+/// Runs every pass of `scene`'s step and health check on both backends from `cpu`'s state,
+/// comparing what each writes; returns the passes' names.
+fn step_matches_its_twins(
+    adapter: sph3::gpu::Adapter,
+    scene: &sph3::Scene,
+    mut cpu: CpuBackend,
+) -> Vec<&'static str> {
     cpu.state.buf.control = Default::default();
     cpu.state.buf.control.target = 1.0;
-    let gpu = GpuBackend::new(&scene, ctx).unwrap();
-    let passes: Vec<_> = sph3::schedule::step_passes(&scene)
+    let gpu = GpuBackend::new(scene, adapter).unwrap();
+    let passes: Vec<_> = sph3::schedule::step_passes(scene)
         .into_iter()
         .chain(sph3::schedule::HEALTH)
         .collect();
-    assert_eq!(
-        passes.len(),
-        sph3::schedule::all().count(),
-        "a pass the scene skips"
-    );
+    let names = passes.iter().map(|p| p.name).collect();
     for pass in passes {
         let written = match sph3::gpu::shaders::parse(pass.shader)
             .unwrap()
@@ -766,15 +814,16 @@ fn every_registry_pass_matches_its_twin() {
             for (k, (a, b)) in gf.iter().zip(&cf).enumerate() {
                 let close =
                     a.to_bits() == b.to_bits() || (a - b).abs() <= 2e-4 * (b.abs() + 1e-2 * scale);
-                assert!(close, "{what}[word {k}]: gpu {a} cpu {b}");
+                assert!(close, "{}: {what}[word {k}]: gpu {a} cpu {b}", scene.name);
             }
         }
     }
+    names
 }
 
 /// Every instruction-set path of the CPU twins (baseline x86-64, AVX2, AVX-512, as this CPU
 /// has them) gives the same results bit for bit: every pass of a step, from the mixed
-/// soil-water state and from the dam break under both kernels.
+/// soil-water state, the water-air state and the dam break under both kernels.
 #[test]
 fn every_instruction_set_path_gives_the_same_bits() {
     use sph3::cpu::simd::{self, Isa};
@@ -785,6 +834,7 @@ fn every_instruction_set_path_gives_the_same_bits() {
     }
     let states = [
         soil_state(),
+        bubble_state(),
         random_state(None, "cubic_spline"),
         random_state(None, "wendland_c2"),
     ];

@@ -153,9 +153,14 @@ fn shared_structs_match_rust_layout() {
                 ("materials", offset_of!(Params, materials)),
                 ("domain_max", offset_of!(Params, domain_max)),
                 ("opaque_zero", offset_of!(Params, opaque_zero)),
-                ("dt_viscous", offset_of!(Params, dt_viscous)),
+                ("dt_limit", offset_of!(Params, dt_limit)),
                 ("open_sides", offset_of!(Params, open_sides)),
                 ("n_heads", offset_of!(Params, n_heads)),
+                (
+                    "background_pressure",
+                    offset_of!(Params, background_pressure),
+                ),
+                ("surface_tension", offset_of!(Params, surface_tension)),
             ],
         ),
         (

@@ -65,6 +65,7 @@ pub(super) fn particles(
     wall_regions: &[(Region, u32)],
     body_regions: &[Region],
     materials: &[Option<Material>],
+    background: f64,
     progress: &mut dyn FnMut(u64),
 ) -> Check<Built> {
     let lattice = Lattice::new(dx);
@@ -84,6 +85,7 @@ pub(super) fn particles(
         dx,
         body_regions,
         materials,
+        background,
         soil.is_some(),
         &mut fill,
         &mut particles,
@@ -167,14 +169,17 @@ fn walls(
 }
 
 /// Appends the bodies' particles in case order to `out`: density and pressure hydrostatic
-/// below a `hydrostatic` water body's top, a soil's (effective) stress as its material's
-/// `initial_stress` asks. Returns the initial stress of each (zero for fluids), where `soil`
-/// asks for them.
+/// below a `hydrostatic` fluid body's level (an air body's under water, from the water's
+/// weight), a soil's (effective) stress as its material's `initial_stress` asks; fluids at
+/// the `background` pressure on top. Returns the initial stress of each (zero for fluids),
+/// where `soil` asks for them.
+#[allow(clippy::too_many_arguments)]
 fn bodies(
     case: &CaseFile,
     dx: f64,
     body_regions: &[Region],
     materials: &[Option<Material>],
+    background: f64,
     soil: bool,
     fill: &mut Filler,
     out: &mut Vec<Particle>,
@@ -197,6 +202,11 @@ fn bodies(
         let water = materials[state::WATER as usize].as_ref();
         let weight_density = match (mat.soil.and_then(|m| m.seepage), water) {
             (Some(s), Some(w)) => mat.rho0 * (1.0 - s.buoyancy(w.rho0)),
+            _ => mat.rho0,
+        };
+        // The column above a hydrostatic fluid body: its own, or for air the water's.
+        let column_density = match (mat.kind, water) {
+            (MaterialKind::Air, Some(w)) => w.rho0,
             _ => mat.rho0,
         };
         let top = region.bounds().1[1];
@@ -224,7 +234,7 @@ fn bodies(
         };
         fill.visit(region, layers, |pos| {
             let mut rho = mat.rho0;
-            let mut p = 0.0;
+            let mut p = if mat.soil.is_some() { 0.0 } else { background };
             let mut stress = [0.0; 4];
             if let Some(soil) = &mat.soil {
                 let depth = top - pos[1];
@@ -236,8 +246,9 @@ fn bodies(
                 p = -(sxx + syy + sxx) / 3.0;
                 stress = [sxx as f32, syy as f32, 0.0, sxx as f32];
             } else if body.hydrostatic {
-                p = (mat.rho0 * (-case.gravity[1]) * (level - pos[1])).max(0.0);
-                rho = mat.rho0 * (p / stiffness + 1.0).max(1e-6).powf(1.0 / 7.0);
+                let p_static = (column_density * (-case.gravity[1]) * (level - pos[1])).max(0.0);
+                p += p_static;
+                rho = mat.rho0 * (p_static / stiffness + 1.0).max(1e-6).powf(1.0 / 7.0);
             }
             let particle = Particle {
                 pos: [pos[0] as f32, pos[1] as f32],

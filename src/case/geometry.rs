@@ -3,13 +3,14 @@
 //! The lattice is anchored at the origin: site (i, j) sits at ((i + 1/2) dx, (j + 1/2) dx), so a
 //! tank whose inner faces lie on multiples of dx gets fluid and wall layers exactly dx apart.
 
-use super::schema::Rect;
+use super::schema::{Circle, Rect};
 
 /// A region to fill.
 #[derive(Debug, Clone)]
 pub enum Region {
     Rect(Rect),
     Polygon(Vec<[f64; 2]>),
+    Circle(Circle),
     /// The walls of a tank around `inner`: `thickness` thick on the sides and floor, and on top
     /// unless `open_top`.
     Tank {
@@ -35,6 +36,10 @@ impl Region {
                 }
                 (lo, hi)
             }
+            Region::Circle(c) => (
+                [c.center[0] - c.radius, c.center[1] - c.radius],
+                [c.center[0] + c.radius, c.center[1] + c.radius],
+            ),
             Region::Tank {
                 inner,
                 thickness,
@@ -64,6 +69,7 @@ impl Region {
                     .sum();
                 0.5 * twice.abs()
             }
+            Region::Circle(c) => std::f64::consts::PI * c.radius * c.radius,
             Region::Tank { inner, .. } => {
                 let (lo, hi) = self.bounds();
                 rect(lo, hi) - rect(inner.min, inner.max)
@@ -76,6 +82,10 @@ impl Region {
         match self {
             Region::Rect(r) => in_rect(r, p),
             Region::Polygon(poly) => in_polygon(poly, p),
+            Region::Circle(c) => {
+                let (dx, dy) = (p[0] - c.center[0], p[1] - c.center[1]);
+                dx * dx + dy * dy <= c.radius * c.radius
+            }
             Region::Tank { inner, .. } => {
                 let (lo, hi) = self.bounds();
                 in_rect(&Rect { min: lo, max: hi }, p) && !in_rect(inner, p)

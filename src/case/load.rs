@@ -68,6 +68,8 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
     let regions = validate::body_regions(&case)?;
     let materials = validate::materials(&case, &regions)?;
     let walls = validate::wall_regions(&case, dx, h)?;
+    let background_pressure = validate::background_pressure(&case)?;
+    let surface_tension = validate::surface_tension(&case, &materials)?;
 
     // The particle count from the shapes' areas (overlaps counted twice), before any filling.
     let lattice = Lattice::new(dx);
@@ -88,7 +90,15 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
         tested += rows;
         progress(SetUp { tested, total });
     };
-    let built = build::particles(&case, dx, &walls, &regions, &materials, &mut report)?;
+    let built = build::particles(
+        &case,
+        dx,
+        &walls,
+        &regions,
+        &materials,
+        background_pressure,
+        &mut report,
+    )?;
     let run = validate::run_controls(&case.run)?;
     let observers = validate::observers(&case, &materials)?;
     let heads = validate::heads(&case, &materials)?;
@@ -106,6 +116,8 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
         wall_count: built.wall_count,
         wall_regions: walls,
         heads,
+        background_pressure,
+        surface_tension,
         run,
         observers,
     })

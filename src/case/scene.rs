@@ -7,7 +7,7 @@ use super::geometry::Region;
 use super::schema::{InitialStress, KernelKind, MaterialKind, Rect};
 use crate::records::RecordSet;
 use crate::state::{
-    MATERIAL_SLOTS, OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, Particle, SOIL, WATER,
+    AIR, MATERIAL_SLOTS, OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, Particle, SOIL, WATER,
 };
 
 #[derive(Debug, Clone)]
@@ -329,6 +329,10 @@ pub struct Scene {
     /// The wall shapes with their phases.
     pub wall_regions: Vec<(Region, u32)>,
     pub heads: Vec<HeadZone>,
+    /// Background pressure of the fluids' equation of state, Pa.
+    pub background_pressure: f64,
+    /// Surface tension coefficient of the water-air interface, N/m (0: none).
+    pub surface_tension: f64,
     pub run: RunControls,
     pub observers: Vec<Observer>,
 }
@@ -349,8 +353,8 @@ impl Scene {
         out
     }
 
-    /// Longest possible step: the CFL limit at rest, cfl h / max c0, or the viscous limit (no
-    /// step exceeds it).
+    /// Longest possible step: the CFL limit at rest, cfl h / max c0, or the scene's constant
+    /// limit (no step exceeds it).
     pub fn rest_dt_bound(&self) -> f64 {
         let c0 = self
             .materials
@@ -358,7 +362,26 @@ impl Scene {
             .flatten()
             .map(|m| m.c0)
             .fold(0.0, f64::max);
-        (self.run.cfl * self.h / c0.max(1e-30)).min(self.viscous_dt_limit())
+        (self.run.cfl * self.h / c0.max(1e-30)).min(self.dt_limit())
+    }
+
+    /// The step limits that are constants of the scene: the viscous one and the capillary
+    /// 0.25 sqrt(rho h^3 / (2 pi sigma)) of the lighter fluid (VALIDATION.md section 6).
+    pub fn dt_limit(&self) -> f64 {
+        let capillary = match (self.material(WATER), self.material(AIR)) {
+            (Some(w), Some(a)) if self.surface_tension > 0.0 => {
+                let rho = w.rho0.min(a.rho0);
+                let h3 = self.h.powi(3);
+                0.25 * (rho * h3 / (2.0 * std::f64::consts::PI * self.surface_tension)).sqrt()
+            }
+            _ => 1e30,
+        };
+        self.viscous_dt_limit().min(capillary)
+    }
+
+    /// Whether the scene's water-air interface carries surface tension.
+    pub fn has_surface_tension(&self) -> bool {
+        self.surface_tension > 0.0 && self.has(WATER) && self.has(AIR)
     }
 
     /// The viscous step limit 0.125 h^2 rho0 / mu of the most viscous material (1e30 s

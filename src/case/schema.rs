@@ -29,6 +29,12 @@ pub struct CaseFile {
     /// Regions whose water is held at a piezometric level.
     #[serde(default)]
     pub heads: Vec<HeadSpec>,
+    /// Background pressure p_b of the fluids' equation of state, Pa (default 0): keeps the
+    /// pressure positive at a water-air interface in a closed domain.
+    pub background_pressure: Option<f64>,
+    /// Surface tension of fluid interfaces, one entry per pair of materials.
+    #[serde(default)]
+    pub surface_tension: Vec<SurfaceTensionSpec>,
     pub run: RunSpec,
     #[serde(default)]
     pub observers: Vec<ObserverSpec>,
@@ -39,6 +45,24 @@ fn default_smoothing_ratio() -> f64 {
 }
 fn default_gravity() -> [f64; 2] {
     [0.0, -9.81]
+}
+
+/// The surface tension coefficient of the interface between two fluid materials.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceTensionSpec {
+    /// The two materials (their names).
+    pub between: [String; 2],
+    /// Coefficient sigma, N/m.
+    pub coefficient: f64,
+}
+
+/// A circle: centre and radius, m.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Circle {
+    pub center: [f64; 2],
+    pub radius: f64,
 }
 
 /// Axis-aligned rectangle.
@@ -143,11 +167,13 @@ pub struct BodySpec {
     pub material: String,
     pub rectangle: Option<Rect>,
     pub polygon: Option<Vec<[f64; 2]>>,
+    pub circle: Option<Circle>,
     /// Initialise density and pressure hydrostatically below the body's top (default false).
     #[serde(default)]
     pub hydrostatic: bool,
     /// The piezometric level of a hydrostatic body, m (default its top): p = rho0 |g|
-    /// (level - y), 0 above it. A closed reservoir takes a level above its lid.
+    /// (level - y), 0 above it. A closed reservoir takes a level above its lid. An air body
+    /// takes the water's weight: p = rho_w |g| (level - y).
     pub level: Option<f64>,
     /// Initial velocity of every particle of the body, m/s (default at rest).
     #[serde(default)]
@@ -171,6 +197,7 @@ pub struct WallSpec {
     pub tank: Option<Rect>,
     pub rectangle: Option<Rect>,
     pub polygon: Option<Vec<[f64; 2]>>,
+    pub circle: Option<Circle>,
     /// Tank without a lid (default true).
     #[serde(default = "default_true")]
     pub open_top: bool,

@@ -6,8 +6,8 @@ use std::collections::HashSet;
 use super::geometry::Region;
 use super::scene::{HeadZone, Material, Observer, Quantity, RunControls, Seepage, SoilModel};
 use super::schema::{
-    CaseFile, InitialStress, Leaving, LevelSpec, MaterialKind, MaterialSpec, ObserverKind, Rect,
-    RunSpec, Slip,
+    CaseFile, Circle, InitialStress, Leaving, LevelSpec, MaterialKind, MaterialSpec, ObserverKind,
+    Rect, RunSpec, Slip,
 };
 use crate::state::{self, MATERIAL_SLOTS};
 
@@ -73,17 +73,36 @@ fn shape_region(
     field: &str,
     rectangle: &Option<Rect>,
     polygon: &Option<Vec<[f64; 2]>>,
+    circle: &Option<Circle>,
 ) -> Check<Region> {
-    match (rectangle, polygon) {
-        (Some(r), None) => {
+    match (rectangle, polygon, circle) {
+        (Some(r), None, None) => {
             check_rect(&format!("{field}.rectangle"), r)?;
             Ok(Region::Rect(*r))
         }
-        (None, Some(p)) => {
+        (None, Some(p), None) => {
             check_polygon(&format!("{field}.polygon"), p)?;
             Ok(Region::Polygon(p.clone()))
         }
-        _ => fail(field, "give exactly one shape: `rectangle` or `polygon`"),
+        (None, None, Some(c)) => {
+            if c.center.iter().any(|v| !v.is_finite()) {
+                return fail(
+                    format!("{field}.circle.center"),
+                    format!("must be finite, got {:?}", c.center),
+                );
+            }
+            if !(c.radius.is_finite() && c.radius > 0.0) {
+                return fail(
+                    format!("{field}.circle.radius"),
+                    format!("must be a positive length in m, got {}", c.radius),
+                );
+            }
+            Ok(Region::Circle(*c))
+        }
+        _ => fail(
+            field,
+            "give exactly one shape: `rectangle`, `polygon` or `circle`",
+        ),
     }
 }
 
@@ -347,7 +366,7 @@ pub(super) fn body_regions(case: &CaseFile) -> Check<Vec<Region>> {
     let mut body_regions = Vec::new();
     for (b, body) in case.bodies.iter().enumerate() {
         let field = format!("bodies[{b}]");
-        let region = shape_region(&field, &body.rectangle, &body.polygon)?;
+        let region = shape_region(&field, &body.rectangle, &body.polygon, &body.circle)?;
         if body.velocity.iter().any(|v| !v.is_finite()) {
             return fail(
                 format!("{field}.velocity"),
@@ -395,8 +414,9 @@ pub(super) fn wall_regions(case: &CaseFile, dx: f64, h: f64) -> Check<Vec<(Regio
                 format!("must lie in 1..=16, got {layers}"),
             );
         }
-        let region = match (&wall.tank, &wall.rectangle, &wall.polygon) {
-            (Some(t), None, None) => {
+        let shapes = (&wall.rectangle, &wall.polygon, &wall.circle);
+        let region = match (&wall.tank, shapes) {
+            (Some(t), (None, None, None)) => {
                 check_rect(&format!("{field}.tank"), t)?;
                 Region::Tank {
                     inner: *t,
@@ -404,11 +424,13 @@ pub(super) fn wall_regions(case: &CaseFile, dx: f64, h: f64) -> Check<Vec<(Regio
                     open_top: wall.open_top,
                 }
             }
-            (None, r, p) if r.is_some() || p.is_some() => shape_region(&field, r, p)?,
+            (None, (r, p, c)) if r.is_some() || p.is_some() || c.is_some() => {
+                shape_region(&field, r, p, c)?
+            }
             _ => {
                 return fail(
                     &field,
-                    "give exactly one shape: `tank`, `rectangle` or `polygon`",
+                    "give exactly one shape: `tank`, `rectangle`, `polygon` or `circle`",
                 );
             }
         };
@@ -459,12 +481,7 @@ pub(super) fn materials(
         let slot = match spec.kind {
             MaterialKind::Water => state::WATER,
             MaterialKind::Soil => state::SOIL,
-            MaterialKind::Air => {
-                return fail(
-                    format!("{field}.kind"),
-                    "`air` is not available in this version: `water` and `soil` run so far",
-                );
-            }
+            MaterialKind::Air => state::AIR,
         };
         if let Some(other) = &materials[slot as usize] {
             return fail(
@@ -496,7 +513,13 @@ pub(super) fn materials(
             (None, Some(c)) => positive(&format!("{field}.sound_speed"), c)?,
             (None, None) => {
                 let c = 10.0 * (2.0 * g * tallest).sqrt().max(fastest);
-                if c <= 0.0 {
+                // Air takes its default from the water's (below), where the case has water.
+                let from_water = spec.kind == MaterialKind::Air
+                    && case
+                        .materials
+                        .values()
+                        .any(|m| m.kind == MaterialKind::Water);
+                if c <= 0.0 && !from_water {
                     return fail(
                         format!("{field}.sound_speed"),
                         "cannot default without gravity: give a sound speed",
@@ -514,9 +537,11 @@ pub(super) fn materials(
                 format!("must lie in 0..=10, got {alpha}"),
             );
         }
-        let viscosity = spec
-            .viscosity
-            .unwrap_or(if soil.is_some() { 0.0 } else { 1.0e-3 });
+        let viscosity = spec.viscosity.unwrap_or(match spec.kind {
+            MaterialKind::Soil => 0.0,
+            MaterialKind::Water => 1.0e-3,
+            MaterialKind::Air => 1.8e-5,
+        });
         if !(viscosity.is_finite() && viscosity >= 0.0) {
             return fail(
                 format!("{field}.viscosity"),
@@ -550,7 +575,83 @@ pub(super) fn materials(
             soil,
         });
     }
+    // Air's default sound speed gives it water's stiffness rho0 c0^2, so the two phases
+    // compress alike under the pressure they share.
+    if let [Some(water), _, Some(air)] = &mut materials {
+        let spec = &case.materials[&air.name];
+        if spec.sound_speed.is_none() {
+            air.c0 = water.c0 * (water.rho0 / air.rho0).sqrt();
+        }
+    }
+    if let [_, Some(soil), Some(air)] = &materials {
+        return fail(
+            format!("materials.{}.kind", air.name),
+            format!(
+                "air with soil (`{}`) is not available yet: its drag with the skeleton is not \
+                 modelled",
+                soil.name
+            ),
+        );
+    }
     Ok(materials)
+}
+
+/// The fluids' background pressure, Pa: finite and not negative (default 0).
+pub(super) fn background_pressure(case: &CaseFile) -> Check<f64> {
+    match case.background_pressure {
+        None => Ok(0.0),
+        Some(p) if p.is_finite() && p >= 0.0 => Ok(p),
+        Some(p) => fail(
+            "background_pressure",
+            format!("must be a pressure of at least 0 Pa, got {p}"),
+        ),
+    }
+}
+
+/// The surface tension coefficient of the water-air interface, N/m (0 without an entry):
+/// each entry names two fluid materials of the case, of different kinds, once.
+pub(super) fn surface_tension(case: &CaseFile, materials: &[Option<Material>]) -> Check<f64> {
+    let mut sigma = None;
+    for (k, spec) in case.surface_tension.iter().enumerate() {
+        let field = format!("surface_tension[{k}]");
+        let mut kinds = [MaterialKind::Water; 2];
+        for (m, name) in spec.between.iter().enumerate() {
+            let found = materials.iter().flatten().find(|mat| &mat.name == name);
+            let Some(mat) = found else {
+                return fail(
+                    format!("{field}.between[{m}]"),
+                    format!("unknown material `{name}`"),
+                );
+            };
+            kinds[m] = mat.kind;
+        }
+        kinds.sort_by_key(|k| kind_name(*k));
+        if kinds != [MaterialKind::Air, MaterialKind::Water] {
+            return fail(
+                format!("{field}.between"),
+                format!(
+                    "surface tension acts between water and air, got {} and {}",
+                    kind_name(kinds[0]),
+                    kind_name(kinds[1])
+                ),
+            );
+        }
+        if sigma.is_some() {
+            return fail(
+                format!("{field}.between"),
+                "the water-air pair already has a coefficient",
+            );
+        }
+        let c = spec.coefficient;
+        if !(c.is_finite() && c >= 0.0) {
+            return fail(
+                format!("{field}.coefficient"),
+                format!("must be a coefficient of at least 0 N/m, got {c}"),
+            );
+        }
+        sigma = Some(c);
+    }
+    Ok(sigma.unwrap_or(0.0))
 }
 
 /// Run controls with their defaults.

@@ -11,10 +11,11 @@ use crate::kernel::{
     Support, dot, eos_pressure, for_neighbours, hydrostatic_coef, hydrostatic_slope,
     kernel_grad_of, kernel_w, pow5,
 };
-use crate::state::{Control, Params, Particle, SOIL, is_moving, is_wall};
+use crate::state::{Control, Params, Particle, SOIL, is_fluid, is_moving, is_wall};
 
-/// Density rate from the kicked velocities, with hydrostatically corrected delta-SPH diffusion
-/// (off between pore-water pairs).
+/// Density rate from the kicked velocities (over walls, the own material and, for a fluid, the
+/// other fluid), with hydrostatically corrected delta-SPH diffusion within a material (off
+/// between pore-water pairs).
 /// Gathers `view` from the particles first, then runs the lane loop of `continuity_rates`.
 pub fn continuity(s: &mut State) {
     if s.buf.control.dt == 0.0 {
@@ -69,6 +70,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
     let g = params.gravity;
     let mut pis = [Particle::default(); N];
     let (mut delta_coef, mut delta_on, mut hydro_coef) = ([0.0f32; N], [false; N], [0.0f32; N]);
+    let mut fluid_i = [false; N];
     for q in 0..N {
         let pi = particles[ids[q]];
         let mat = params.materials[pi.phase as usize];
@@ -78,6 +80,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
         let pore_i = drag_rate.len() == particles.len() && drag_rate[ids[q]] > 0.0;
         delta_on[q] = mat.delta > 0.0 && !pore_i;
         hydro_coef[q] = hydrostatic_coef(&mat);
+        fluid_i[q] = is_fluid(pi.phase);
     }
     // Flux and diffusion in separate lanes: two short add chains instead of one long one.
     let mut flux_sum = [[0.0f32; LANES]; N];
@@ -103,12 +106,14 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
                 let pi = pis[q];
                 for l in 0..LANES {
                     let wall_j = is_wall(phase[l]);
+                    let own = phase[l] == pi.phase;
                     let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
                     let r2 = dot(r, r);
+                    // Walls, its own material and, for a fluid, the other fluid.
                     let pair = ((l as u32) < in_row)
                         & (r2 < support2)
                         & (r2 != 0.0)
-                        & (wall_j | (phase[l] == pi.phase));
+                        & (wall_j | own | (fluid_i[q] & is_fluid(phase[l])));
                     // Masked lanes take r = 2h so nothing below divides by zero.
                     let r2 = if pair { r2 } else { support2 };
                     let rr = r2.sqrt();
@@ -124,7 +129,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
                     let diffusion =
                         delta_coef[q] * psi_s5 * (-(r2 * s)) / (s5 * (r2 + eps)) * vol[l];
                     flux_sum[q][l] += if pair { flux } else { 0.0 };
-                    let diffuse = pair & !wall_j & delta_on[q] & (pore[l] == 0.0);
+                    let diffuse = pair & own & delta_on[q] & (pore[l] == 0.0);
                     diffusion_sum[q][l] += if diffuse { diffusion } else { 0.0 };
                 }
             }
@@ -205,7 +210,11 @@ pub fn commit_density(s: &mut State) {
             p.rho = rho;
             // Soil's pressure is its mean stress, not a function of density.
             if p.phase != SOIL {
-                p.p = eos_pressure(rho, &params.materials[p.phase as usize]);
+                p.p = eos_pressure(
+                    rho,
+                    &params.materials[p.phase as usize],
+                    params.background_pressure,
+                );
             }
         });
 }

@@ -41,8 +41,9 @@ pub fn hold_heads(s: &mut State) {
             }
         });
         let level = z.level + z.rate * control.elapsed;
-        let pressure = (mat.rho0 * g * (level - pi.pos[1])).max(0.0);
-        let rho = eos_density(pressure, mat);
+        let pb = params.background_pressure;
+        let pressure = (mat.rho0 * g * (level - pi.pos[1])).max(0.0) + pb;
+        let rho = eos_density(pressure, mat, pb);
         Some((rho, pressure, mat.rho0 * z.lattice_sum / sum_w))
     });
     for (p, held) in b.particles[span].iter_mut().zip(held) {

@@ -79,7 +79,11 @@ pub fn drift(s: &mut State) {
             p.p = if p.phase == SOIL {
                 soil[start + k].mean_pressure()
             } else {
-                eos_pressure(p.rho, &params.materials[p.phase as usize])
+                eos_pressure(
+                    p.rho,
+                    &params.materials[p.phase as usize],
+                    params.background_pressure,
+                )
             };
         });
 }

@@ -18,7 +18,8 @@ use super::{State, simd};
 use crate::kernel::for_neighbour_rows;
 use std::ops::Range;
 
-use crate::state::{KERNEL_WENDLAND_C2, Params, Particle, Rate, is_moving, is_wall};
+use crate::kernel::eos_density;
+use crate::state::{AIR, KERNEL_WENDLAND_C2, Params, Particle, Rate, is_moving, is_wall};
 
 /// Width of a lane chunk.
 pub const LANES: usize = 8;
@@ -46,14 +47,19 @@ pub struct CellView {
     pub ny: Vec<f32>,
     /// Continuity: 1 for pore water (a drag rate this step, `drag_coefficient`), else 0.
     pub pore: Vec<f32>,
+    /// Momentum: pressure.
+    pub p: Vec<f32>,
+    /// Momentum: a wall's density in air at its pressure (the density an air particle meets
+    /// it with); the others' own density.
+    pub rho_air: Vec<f32>,
     pub phase: Vec<u32>,
 }
 
 /// The fields of a [`CellView`] a pass reads: each pass gathers only what it needs.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Fields {
-    /// Momentum: positions, velocities, density, p / rho^2, mass, volume, wall normals and
-    /// phase.
+    /// Momentum: positions, velocities, density, p / rho^2, pressure, mass, volume, wall
+    /// normals, walls' density in air and phase.
     Momentum,
     /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and phase.
     Continuity,
@@ -61,14 +67,14 @@ pub enum Fields {
 
 /// The view's fields over one range of slots.
 struct FieldsMut<'a> {
-    f32s: [&'a mut [f32]; 11],
+    f32s: [&'a mut [f32]; 13],
     phase: &'a mut [u32],
 }
 
 impl<'a> FieldsMut<'a> {
     fn split_at(self, mid: usize) -> (FieldsMut<'a>, FieldsMut<'a>) {
-        let mut lo: [&'a mut [f32]; 11] = Default::default();
-        let mut hi: [&'a mut [f32]; 11] = Default::default();
+        let mut lo: [&'a mut [f32]; 13] = Default::default();
+        let mut hi: [&'a mut [f32]; 13] = Default::default();
         for (k, v) in self.f32s.into_iter().enumerate() {
             (lo[k], hi[k]) = v.split_at_mut(mid);
         }
@@ -93,6 +99,7 @@ const GATHER_GRAIN: usize = 4096;
 /// What the view is gathered from.
 #[derive(Clone, Copy)]
 pub struct Sources<'a> {
+    pub params: &'a Params,
     pub particles: &'a [Particle],
     /// Walls' normals (`wall_state`).
     pub rates: &'a [Rate],
@@ -113,12 +120,27 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         return;
     }
     let Sources {
+        params,
         particles,
         rates,
         drag_rate,
     } = src;
     let coupled = drag_rate.len() == particles.len();
-    let [x, y, vx, vy, rho, p_over_rho2, vol, mass, nx, ny, pore] = out.f32s;
+    let [
+        x,
+        y,
+        vx,
+        vy,
+        rho,
+        p_over_rho2,
+        vol,
+        mass,
+        nx,
+        ny,
+        pore,
+        pressure,
+        rho_air,
+    ] = out.f32s;
     for (k, &j) in sorted.iter().enumerate() {
         let p = particles[j as usize];
         (x[k], y[k], vx[k], vy[k], rho[k]) = (p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.rho);
@@ -126,14 +148,22 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         match fields {
             Fields::Momentum => {
                 p_over_rho2[k] = p.p / (p.rho * p.rho);
+                pressure[k] = p.p;
                 mass[k] = p.mass;
                 vol[k] = p.mass / p.rho;
-                let normal = if is_wall(p.phase) {
+                let wall = is_wall(p.phase);
+                let normal = if wall {
                     rates[j as usize].acc
                 } else {
                     [0.0; 2]
                 };
                 (nx[k], ny[k]) = (normal[0], normal[1]);
+                rho_air[k] = if wall {
+                    let air = &params.materials[AIR as usize];
+                    eos_density(p.p, air, params.background_pressure)
+                } else {
+                    p.rho
+                };
             }
             Fields::Continuity => {
                 vol[k] = p.mass / p.rho;
@@ -171,6 +201,8 @@ impl CellView {
                 &mut self.nx,
                 &mut self.ny,
                 &mut self.pore,
+                &mut self.p,
+                &mut self.rho_air,
             ] {
                 v.resize(len, 0.0);
             }
@@ -189,6 +221,8 @@ impl CellView {
                 &mut self.nx[..n],
                 &mut self.ny[..n],
                 &mut self.pore[..n],
+                &mut self.p[..n],
+                &mut self.rho_air[..n],
             ],
             phase: &mut self.phase[..n],
         };
@@ -327,6 +361,7 @@ pub fn lane_pass<L: LaneLoop>(
 ) {
     let State { buf: b, view } = s;
     let src = Sources {
+        params: &b.params,
         particles: &b.particles,
         rates: &b.rates,
         drag_rate: &b.drag_rate,

@@ -16,6 +16,7 @@ pub mod momentum;
 pub mod scan;
 pub mod simd;
 pub mod soil;
+pub mod surface;
 pub mod timestep;
 pub mod walls;
 

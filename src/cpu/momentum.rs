@@ -1,6 +1,6 @@
 //! CPU twin of `shaders/momentum.wgsl`: Eq. (6) with artificial viscosity; the scalar pressure
-//! sum for water and air (`momentum`, in lanes, `lanes.rs`), the stress-tensor sum with
-//! artificial stress for soil (`soil_momentum`).
+//! sum for water and air with the volume form between them (`momentum`, in lanes, `lanes.rs`),
+//! the stress-tensor sum with artificial stress for soil (`soil_momentum`).
 
 use super::lanes::{
     Fields, GROUP, Inputs, LANES, LaneLoop, for_cell_chunks, lane_pass, lane_sum, lanes,
@@ -9,7 +9,7 @@ use super::{State, simd};
 use crate::kernel::{
     Support, dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w, volume_weight,
 };
-use crate::state::{Params, Particle, SOIL, Soil, WALL_FREE_SLIP, WATER, is_moving, is_wall};
+use crate::state::{AIR, Params, Particle, SOIL, Soil, WALL_FREE_SLIP, WATER, is_moving, is_wall};
 
 /// Exponent n of the artificial stress's f^n, f = W(r) / W(dx) (Bui et al. 2008).
 pub const ART_EXPONENT: f32 = 2.55;
@@ -193,10 +193,122 @@ impl LaneLoop for FluidMomentum {
     }
 }
 
+/// One chunk of candidates for the fluid momentum sums, loaded once for a cell's group.
+struct Chunk {
+    in_row: u32,
+    x: [f32; LANES],
+    y: [f32; LANES],
+    vx: [f32; LANES],
+    vy: [f32; LANES],
+    rho: [f32; LANES],
+    p_over_rho2: [f32; LANES],
+    p: [f32; LANES],
+    mass: [f32; LANES],
+    vol: [f32; LANES],
+    phase: [u32; LANES],
+    nx: [f32; LANES],
+    ny: [f32; LANES],
+    /// Walls' density as air meets them.
+    rho_air: [f32; LANES],
+}
+
+/// What the pair terms need of particle i.
+#[derive(Clone, Copy, Default)]
+struct Owner {
+    pi: Particle,
+    visc_coef: f32,
+    lam_coef: f32,
+    p_over_rho2: f32,
+    vol: f32,
+    /// The other fluid's phase, and the pair's harmonic-mean viscosity with it.
+    other: u32,
+    mu_other: f32,
+}
+
+/// Adds the pair terms of one chunk to particle i's lane sums: the WGSL loop's terms (its own
+/// fluid and walls; with `CROSS`, the other fluid's volume form too), branch-free.
+#[inline(always)]
+fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
+    o: &Owner,
+    c: &Chunk,
+    sup: &Support,
+    acc: &mut [[f32; LANES]; 2],
+) {
+    let Support {
+        support2,
+        eps,
+        inv_h,
+        norm_h,
+        ..
+    } = *sup;
+    let pi = o.pi;
+    let [acc_x, acc_y] = acc;
+    let air_i = pi.phase == AIR;
+    for l in 0..LANES {
+        let r = [pi.pos[0] - c.x[l], pi.pos[1] - c.y[l]];
+        let r2 = dot(r, r);
+        let wall_j = is_wall(c.phase[l]);
+        let own = c.phase[l] == pi.phase;
+        let other = CROSS & (c.phase[l] == o.other);
+        let pair = ((l as u32) < c.in_row) & (r2 < support2) & (r2 != 0.0);
+        // Masked lanes take r = 2h so nothing below divides by zero.
+        let near = pair & (wall_j | own | other);
+        let r2 = if near { r2 } else { support2 };
+        let rr = r2.sqrt();
+        let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
+        let grad = [r[0] * s, r[1] * s];
+        let v = [pi.vel[0] - c.vx[l], pi.vel[1] - c.vy[l]];
+        // The WGSL loop's terms: a wall as the fluid at its pressure (its density in i's
+        // material, its own volume), artificial viscosity (on a wall pair along the wall's
+        // normal only), laminar viscosity (Morris) except on free-slip walls, one division
+        // shared.
+        let wall_rho = if air_i { c.rho_air[l] } else { c.rho[l] };
+        let rho_j = if wall_j { wall_rho } else { c.rho[l] };
+        let m_j = if wall_j { rho_j * c.vol[l] } else { c.mass[l] };
+        let p_over_rho2_j = if wall_j {
+            c.p[l] / (rho_j * rho_j)
+        } else {
+            c.p_over_rho2[l]
+        };
+        let rho_sum = pi.rho + rho_j;
+        let d = 1.0 / ((r2 + eps) * rho_sum);
+        let normal = [c.nx[l], c.ny[l]];
+        let vr = if wall_j {
+            dot(pi.vel, normal) * dot(r, normal)
+        } else {
+            dot(v, r)
+        };
+        let visc = o.visc_coef * vr.min(0.0) * d;
+        let same = pair & (wall_j | own);
+        let f = m_j * (o.p_over_rho2 + p_over_rho2_j + visc);
+        let f = if same { f } else { 0.0 };
+        acc_x[l] -= f * grad[0];
+        acc_y[l] -= f * grad[1];
+        let lam = c.vol[l] * o.lam_coef * (r2 * s) * rho_sum * d;
+        let laminar = same & (c.phase[l] != WALL_FREE_SLIP);
+        let lam = if laminar { lam } else { 0.0 };
+        acc_x[l] += lam * v[0];
+        acc_y[l] += lam * v[1];
+        if CROSS {
+            // The other fluid (Hu & Adams 2006), as the WGSL loop writes it.
+            let vv = (o.vol * o.vol + c.vol[l] * c.vol[l]) / pi.mass;
+            let p_ij = (c.rho[l] * pi.p + pi.rho * c.p[l]) / (pi.rho + c.rho[l]);
+            let f = if pair & other { vv * p_ij } else { 0.0 };
+            acc_x[l] -= f * grad[0];
+            acc_y[l] -= f * grad[1];
+            let lam = vv * o.mu_other * (r2 * s) / (r2 + eps);
+            let lam = if pair & other { lam } else { 0.0 };
+            acc_x[l] += lam * v[0];
+            acc_y[l] += lam * v[1];
+        }
+    }
+}
+
 /// Pressure and viscous accelerations of the first `N` of the water or air particles `ids`,
-/// which share the cell with coordinates `cell`, from their own material and the walls: the
-/// WGSL loop's pair terms, summed in lanes, each chunk loaded once for all of them (and their
-/// sums independent, so the core overlaps their divisions).
+/// which share the cell with coordinates `cell`, from their own material, the other fluid and
+/// the walls: the WGSL loop's pair terms, summed in lanes, each chunk loaded once for all of
+/// them (and their sums independent, so the core overlaps their divisions). A chunk without
+/// the other fluid skips its terms.
 #[inline(always)]
 fn fluid_accelerations<const N: usize, const WENDLAND: bool>(
     input: &Inputs,
@@ -211,24 +323,27 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool>(
         cell_start,
         ..
     } = *input;
-    let Support {
-        h,
-        support2,
-        eps,
-        inv_h,
-        norm_h,
-    } = Support::of(params);
-    let mut pis = [Particle::default(); N];
-    let mut visc_coef = [0.0f32; N];
-    let mut lam_coef = [0.0f32; N];
-    let mut p_over_rho2_i = [0.0f32; N];
+    let sup = Support::of(params);
+    let mut owners = [Owner::default(); N];
     for q in 0..N {
         let pi = particles[ids[q]];
         let mat = params.materials[pi.phase as usize];
-        pis[q] = pi;
-        visc_coef[q] = 2.0 * (-mat.alpha * mat.c0 * h);
-        lam_coef[q] = 2.0 * mat.viscosity / pi.rho;
-        p_over_rho2_i[q] = pi.p / (pi.rho * pi.rho);
+        let other = WATER + AIR - pi.phase;
+        let mu_j = params.materials[other as usize].viscosity;
+        let mu_sum = mat.viscosity + mu_j;
+        owners[q] = Owner {
+            pi,
+            visc_coef: 2.0 * (-mat.alpha * mat.c0 * sup.h),
+            lam_coef: 2.0 * mat.viscosity / pi.rho,
+            p_over_rho2: pi.p / (pi.rho * pi.rho),
+            vol: pi.mass / pi.rho,
+            other,
+            mu_other: if mu_sum > 0.0 {
+                2.0 * mat.viscosity * mu_j / mu_sum
+            } else {
+                0.0
+            },
+        };
     }
     let mut acc = [[[0.0f32; LANES]; 2]; N];
     for_cell_chunks(
@@ -239,54 +354,28 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool>(
         #[inline(always)]
         |k0, end| {
             // Lanes of this row (a 32-bit bound, like the other lane tests: no mask packing).
-            let in_row = (end - k0) as u32;
-            let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
-            let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
-            let (rho, p_over_rho2) = (lanes(&view.rho, k0), lanes(&view.p_over_rho2, k0));
-            let (mass, vol, phase) = (
-                lanes(&view.mass, k0),
-                lanes(&view.vol, k0),
-                lanes(&view.phase, k0),
-            );
-            let (nx, ny) = (lanes(&view.nx, k0), lanes(&view.ny, k0));
+            let c = Chunk {
+                in_row: (end - k0) as u32,
+                x: lanes(&view.x, k0),
+                y: lanes(&view.y, k0),
+                vx: lanes(&view.vx, k0),
+                vy: lanes(&view.vy, k0),
+                rho: lanes(&view.rho, k0),
+                p_over_rho2: lanes(&view.p_over_rho2, k0),
+                p: lanes(&view.p, k0),
+                mass: lanes(&view.mass, k0),
+                vol: lanes(&view.vol, k0),
+                phase: lanes(&view.phase, k0),
+                nx: lanes(&view.nx, k0),
+                ny: lanes(&view.ny, k0),
+                rho_air: lanes(&view.rho_air, k0),
+            };
             for q in 0..N {
-                let pi = pis[q];
-                let [acc_x, acc_y] = &mut acc[q];
-                for l in 0..LANES {
-                    let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
-                    let r2 = dot(r, r);
-                    let pair = ((l as u32) < in_row)
-                        & (r2 < support2)
-                        & (r2 != 0.0)
-                        & (is_wall(phase[l]) | (phase[l] == pi.phase));
-                    // Masked lanes take r = 2h so nothing below divides by zero.
-                    let r2 = if pair { r2 } else { support2 };
-                    let rr = r2.sqrt();
-                    let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
-                    let grad = [r[0] * s, r[1] * s];
-                    let v = [pi.vel[0] - vx[l], pi.vel[1] - vy[l]];
-                    let wall_j = is_wall(phase[l]);
-                    // The WGSL loop's terms: artificial viscosity (on a wall pair along the
-                    // wall's normal only), laminar viscosity (Morris) except on free-slip walls,
-                    // one division shared.
-                    let rho_sum = pi.rho + rho[l];
-                    let d = 1.0 / ((r2 + eps) * rho_sum);
-                    let normal = [nx[l], ny[l]];
-                    let vr = if wall_j {
-                        dot(pi.vel, normal) * dot(r, normal)
-                    } else {
-                        dot(v, r)
-                    };
-                    let visc = visc_coef[q] * vr.min(0.0) * d;
-                    let f = mass[l] * (p_over_rho2_i[q] + p_over_rho2[l] + visc);
-                    let f = if pair { f } else { 0.0 };
-                    acc_x[l] -= f * grad[0];
-                    acc_y[l] -= f * grad[1];
-                    let lam = vol[l] * lam_coef[q] * (r2 * s) * rho_sum * d;
-                    let laminar = pair & (phase[l] != WALL_FREE_SLIP);
-                    let lam = if laminar { lam } else { 0.0 };
-                    acc_x[l] += lam * v[0];
-                    acc_y[l] += lam * v[1];
+                let o = &owners[q];
+                if c.phase.contains(&o.other) {
+                    chunk_terms::<true, WENDLAND>(o, &c, &sup, &mut acc[q]);
+                } else {
+                    chunk_terms::<false, WENDLAND>(o, &c, &sup, &mut acc[q]);
                 }
             }
         },

@@ -74,7 +74,7 @@ pub fn dt_final(s: &mut State) {
     if dt >= BIG {
         dt = params.cfl * params.h / params.materials[0].c0;
     }
-    dt = dt.min(params.dt_viscous);
+    dt = dt.min(params.dt_limit);
     if control.done() {
         dt = 0.0;
     } else {

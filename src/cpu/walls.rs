@@ -3,11 +3,7 @@
 
 use super::{State, simd};
 use crate::kernel::{Support, eos_density, for_neighbours, kernel_w};
-use crate::state::{AIR, SOIL, WALL_NO_SLIP, WATER};
-
-fn is_fluid(phase: u32) -> bool {
-    phase == WATER || phase == AIR
-}
+use crate::state::{SOIL, WALL_NO_SLIP, is_fluid};
 
 /// Extrapolates pressure (Adami et al. 2012), density and no-slip velocity onto the wall
 /// particles, and writes each one's unit normal into the fluid to its rate record.
@@ -66,7 +62,12 @@ pub fn wall_state(s: &mut State) {
                 [0.0; 2]
             };
             // The inverse equation of state (a power) in the parallel part.
-            (p, eos_density(p, &params.materials[0]), v, normal)
+            (
+                p,
+                eos_density(p, &params.materials[0], params.background_pressure),
+                v,
+                normal,
+            )
         },
     );
     let particles = b.particles[walls.clone()].iter_mut();

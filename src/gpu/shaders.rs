@@ -52,6 +52,11 @@ pub const KERNELS: &[(&str, &str, Prelude)] = &[
         Prelude::Neighbours,
     ),
     (
+        "surface",
+        include_str!("../../shaders/surface.wgsl"),
+        Prelude::Neighbours,
+    ),
+    (
         "soil",
         include_str!("../../shaders/soil.wgsl"),
         Prelude::Neighbours,
