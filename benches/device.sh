@@ -5,7 +5,9 @@
 # share from the profile), with the adapter named. On a software GPU (lavapipe) it runs the
 # small sizes only (10^4 and 4x10^4; soil 10^4). The CPU path is timed beside the GPU at
 # 10^5 and 10^6. On a hardware GPU it then runs the sheet pile's ramp at dx = 5 mm through failure
-# (`benches/sheet_pile.rs`; 2.6e9 particle-steps, cut off after 180 s).
+# (`benches/sheet_pile.rs`; 2.6e9 particle-steps, cut off after 150 s), the paper's Fig. 15 (real
+# air bubbles in water, `benches/bubbles.rs fig15`: 2.9e8 particle-steps, cut off after 60 s)
+# and Hysing's rising bubble at 80 particles per diameter (1.6e9, cut off after 90 s).
 #
 #   benches/device.sh                build here, then run (a machine with cargo and a GPU)
 #   benches/device.sh --pack DIR     build here and put the binaries, and the Vulkan loader's
@@ -29,6 +31,7 @@ build() {
     echo "kernels=$(cargo test --release -q --test kernels --no-run --message-format=json | exe kernels)"
     echo "throughput=$(cargo bench -q --bench throughput --no-run --message-format=json | exe throughput)"
     echo "sheet_pile=$(cargo bench -q --bench sheet_pile --no-run --message-format=json | exe sheet_pile)"
+    echo "bubbles=$(cargo bench -q --bench bubbles --no-run --message-format=json | exe bubbles)"
 }
 
 case "$mode" in
@@ -39,6 +42,7 @@ case "$mode" in
     cp "$kernels" "$dir/kernels"
     cp "$throughput" "$dir/throughput"
     cp "$sheet_pile" "$dir/sheet_pile"
+    cp "$bubbles" "$dir/bubbles"
     # The binaries read cases/ through the path they were built in.
     echo "$root" >"$dir/built_in"
     if command -v apt-get >/dev/null; then
@@ -54,6 +58,7 @@ case "$mode" in
     kernels="$dir/kernels"
     throughput="$dir/throughput"
     sheet_pile="$dir/sheet_pile"
+    bubbles="$dir/bubbles"
     built_in="$(cat "$dir/built_in")"
     if [ "$built_in" != "$root" ] && [ ! -e "$built_in/cases" ]; then
         mkdir -p "$(dirname "$built_in")"
@@ -97,7 +102,13 @@ start=$(date +%s)
     if command -v nvidia-smi >/dev/null; then
         echo
         echo "## Sheet pile, dx = 5 mm, through failure"
-        timeout 180 "$sheet_pile" ramp --dx 0.005 --backend gpu || echo "(cut off at 180 s)"
+        timeout 150 "$sheet_pile" ramp --dx 0.005 --backend gpu || echo "(cut off at 150 s)"
+        echo
+        echo "## Bubbles in water (Fig. 15), to its end"
+        timeout 60 "$bubbles" fig15 --backend gpu || echo "(cut off at 60 s)"
+        echo
+        echo "## Rising bubble, 80 particles per diameter"
+        timeout 90 "$bubbles" tc1 --dx 0.00625 --backend gpu || echo "(cut off at 90 s)"
     fi
     echo
     echo "wall time of this script: $(($(date +%s) - start)) s"

@@ -2,7 +2,8 @@
 //! energies, speed, the edge of a soil block that has not yielded, the seepage flux through a
 //! line, the hydraulic gradient between two lines, the heave of a soil's surface, the head loss
 //! between two head zones, and a material's centroid height, mean vertical velocity and
-//! circularity (Hysing et al.'s measures of a rising bubble).
+//! circularity (Hysing et al.'s measures of a rising bubble); and the fluid particles caught in
+//! the other fluid.
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
 
@@ -13,7 +14,7 @@ use crate::params::params_for;
 use crate::physics::energy::soil_energy;
 use crate::records::RecordSet;
 use crate::snapshot::Snapshot;
-use crate::state::{Particle, SOIL, Soil, WATER, is_moving};
+use crate::state::{AIR, Particle, SOIL, Soil, WATER, is_moving};
 
 /// Values of one observer on a snapshot of all particles (walls included), one per column
 /// (see [`Observer::columns`]) at time `t`; appended to `out`.
@@ -161,6 +162,46 @@ fn stations(scene: &Scene, [x0, x1]: [f64; 2]) -> impl Iterator<Item = f64> {
     let n = (((x1 - x0) / scene.dx).round() as usize).max(1);
     let step = (x1 - x0) / n as f64;
     (0..n).map(move |k| x0 + (k as f64 + 0.5) * step)
+}
+
+/// Fluid particles caught in the other fluid: water or air particles with neighbours within
+/// 1.5 dx but none of their own material among them (an air particle left in the water, or
+/// water inside a bubble).
+pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
+    let reach = 1.5 * scene.dx as f32;
+    let fluid: Vec<&Particle> = (particles.iter())
+        .filter(|p| p.phase == WATER || p.phase == AIR)
+        .collect();
+    let cell = |p: &Particle| {
+        (
+            (p.pos[0] / reach).floor() as i64,
+            (p.pos[1] / reach).floor() as i64,
+        )
+    };
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (k, p) in fluid.iter().enumerate() {
+        grid.entry(cell(p)).or_default().push(k);
+    }
+    let caught = |k: usize| {
+        let pi = fluid[k];
+        let (cx, cy) = cell(pi);
+        let (mut own, mut any) = (0, 0);
+        for nx in cx - 1..=cx + 1 {
+            for ny in cy - 1..=cy + 1 {
+                for &m in grid.get(&(nx, ny)).into_iter().flatten() {
+                    let pj = fluid[m];
+                    let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+                    let r2 = r[0] * r[0] + r[1] * r[1];
+                    if m != k && r2 < reach * reach {
+                        any += 1;
+                        own += (pj.phase == pi.phase) as usize;
+                    }
+                }
+            }
+        }
+        any > 0 && own == 0
+    };
+    (0..fluid.len()).filter(|&k| caught(k)).count()
 }
 
 /// Specific discharge through the horizontal line at `y` across `span`, m/s, positive up: the

@@ -1,6 +1,7 @@
-//! Experimental references and the comparisons made the experiments' own way: Martin & Moyce's
-//! dam-break front on their own clock, and Bui et al.'s measured final surface of the
-//! aluminium-rod collapse (`VALIDATION.md` sections 1 and 3 of the project).
+//! Experimental and benchmark references and the comparisons made their own way: Martin &
+//! Moyce's dam-break front on their own clock, Bui et al.'s measured final surface of the
+//! aluminium-rod collapse, and Hysing et al.'s rising bubble (`VALIDATION.md` sections 1, 3
+//! and 5 of the project).
 
 /// Martin & Moyce (1952), Table 2, a = 2.25 in: (T, Z) with T = t sqrt(2 g / a) and Z the front
 /// over a, on their clock, which reads T = 1.19 at Z = 1.44 in every record.
@@ -152,9 +153,113 @@ pub fn surface_error(heights: &[f64]) -> SurfaceError {
     SurfaceError { errors, rms, max }
 }
 
+/// Hysing et al. (2009), test case 1: the maximum rise velocity (t, v), the minimum
+/// circularity (t, c) and the centroid height at the end (t, y), in the benchmark's units.
+pub const HYSING_TC1_MAX_RISE: (f64, f64) = (0.921, 0.2417);
+pub const HYSING_TC1_MIN_CIRCULARITY: (f64, f64) = (1.904, 0.9013);
+pub const HYSING_TC1_CENTROID_END: (f64, f64) = (3.0, 1.0813);
+
+/// Hysing et al.'s test case 1 curves sampled about every 0.25 (t, centroid height) and (t, rise
+/// velocity), read from their figures (as tabulated with the Lethe project's rising-bubble
+/// example), for plots beside the benchmark quantities above.
+pub const HYSING_TC1_CENTROID: [(f64, f64); 11] = [
+    (0.24476, 0.514646),
+    (0.49894, 0.554469),
+    (0.75132, 0.608872),
+    (0.99538, 0.670196),
+    (1.2466, 0.728744),
+    (1.49797, 0.785978),
+    (1.75014, 0.838403),
+    (1.99467, 0.888369),
+    (2.24561, 0.936482),
+    (2.49821, 0.984353),
+    (2.74912, 1.032372),
+];
+pub const HYSING_TC1_RISE_VELOCITY: [(f64, f64); 11] = [
+    (0.24535, 0.114461),
+    (0.49537, 0.196094),
+    (0.74679, 0.23631),
+    (0.99191, 0.241153),
+    (1.2424, 0.231292),
+    (1.49542, 0.218334),
+    (1.74728, 0.206795),
+    (1.99275, 0.197974),
+    (2.24447, 0.193075),
+    (2.49706, 0.191356),
+    (2.74796, 0.192096),
+];
+
+/// A rising bubble's record compared with Hysing et al.'s test case 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BubbleComparison {
+    /// The largest rise velocity and when: (t, v), and v's relative error.
+    pub max_rise: (f64, f64),
+    pub max_rise_error: f64,
+    /// The smallest circularity and when: (t, c), and c's relative error.
+    pub min_circularity: (f64, f64),
+    pub min_circularity_error: f64,
+    /// The centroid height at the record's last time (t, y), and y's relative error against the
+    /// benchmark's at t = 3.
+    pub centroid_end: (f64, f64),
+    pub centroid_error: f64,
+}
+
+/// Compares rows of (t, centroid height, rise velocity, circularity) with test case 1 (None
+/// for an empty record).
+pub fn hysing_tc1(rows: &[[f64; 4]]) -> Option<BubbleComparison> {
+    let last = rows.last()?;
+    let by = |k: usize, larger: bool| {
+        let pick = |a: &&[f64; 4], b: &&[f64; 4]| a[k].total_cmp(&b[k]);
+        let row = if larger {
+            rows.iter().max_by(pick)
+        } else {
+            rows.iter().min_by(pick)
+        };
+        row.map(|r| (r[0], r[k]))
+    };
+    let (max_rise, min_circularity) = (by(2, true)?, by(3, false)?);
+    let rel = |v: f64, reference: f64| v / reference - 1.0;
+    Some(BubbleComparison {
+        max_rise,
+        max_rise_error: rel(max_rise.1, HYSING_TC1_MAX_RISE.1),
+        min_circularity,
+        min_circularity_error: rel(min_circularity.1, HYSING_TC1_MIN_CIRCULARITY.1),
+        centroid_end: (last[0], last[1]),
+        centroid_error: rel(last[1], HYSING_TC1_CENTROID_END.1),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A record that passes through the benchmark's three points reads them back with no
+    /// error; one 2 % slow everywhere reads -2 % on the peak.
+    #[test]
+    fn the_benchmark_points_read_back() {
+        let rows = [
+            [0.5, 0.55, 0.2, 0.99],
+            [HYSING_TC1_MAX_RISE.0, 0.66, HYSING_TC1_MAX_RISE.1, 0.97],
+            [
+                HYSING_TC1_MIN_CIRCULARITY.0,
+                0.88,
+                0.2,
+                HYSING_TC1_MIN_CIRCULARITY.1,
+            ],
+            [3.0, HYSING_TC1_CENTROID_END.1, 0.19, 0.905],
+        ];
+        let c = hysing_tc1(&rows).unwrap();
+        assert_eq!(c.max_rise, HYSING_TC1_MAX_RISE);
+        assert_eq!(c.min_circularity, HYSING_TC1_MIN_CIRCULARITY);
+        assert_eq!(c.centroid_end, HYSING_TC1_CENTROID_END);
+        assert!(c.max_rise_error.abs() < 1e-12 && c.centroid_error.abs() < 1e-12);
+        let slow: Vec<[f64; 4]> = rows
+            .iter()
+            .map(|r| [r[0], r[1], 0.98 * r[2], r[3]])
+            .collect();
+        assert!((hysing_tc1(&slow).unwrap().max_rise_error + 0.02).abs() < 1e-12);
+        assert!(hysing_tc1(&[]).is_none());
+    }
 
     /// The table itself, read on its own clock, aligns with no shift and no error.
     #[test]
