@@ -177,11 +177,13 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
                 continue;
             }
             // A wall meets the fluid as the fluid at the wall's pressure: its density in i's
-            // material, with its own volume.
+            // material (`wall_state` wrote water's), with its own volume.
             var rho_j = pj.rho;
             var m_j = pj.mass;
             if (wall_j) {
-                rho_j = eos_density(pj.p, mat);
+                if (pi.phase == AIR) {
+                    rho_j = eos_density(pj.p, mat);
+                }
                 m_j = rho_j * vol_j;
             }
             // Artificial viscosity, -alpha c0 mu / rho_mean with mu = h min(vr, 0) / (r^2 + eps):

@@ -50,8 +50,9 @@ pub struct CellView {
     /// Momentum: pressure.
     pub p: Vec<f32>,
     /// Momentum: a wall's density in air at its pressure (the density an air particle meets
-    /// it with); the others' own density.
+    /// it with) and p / rho^2 at it; the others' own.
     pub rho_air: Vec<f32>,
+    pub p_over_rho2_air: Vec<f32>,
     pub phase: Vec<u32>,
 }
 
@@ -67,14 +68,14 @@ pub enum Fields {
 
 /// The view's fields over one range of slots.
 struct FieldsMut<'a> {
-    f32s: [&'a mut [f32]; 13],
+    f32s: [&'a mut [f32]; 14],
     phase: &'a mut [u32],
 }
 
 impl<'a> FieldsMut<'a> {
     fn split_at(self, mid: usize) -> (FieldsMut<'a>, FieldsMut<'a>) {
-        let mut lo: [&'a mut [f32]; 13] = Default::default();
-        let mut hi: [&'a mut [f32]; 13] = Default::default();
+        let mut lo: [&'a mut [f32]; 14] = Default::default();
+        let mut hi: [&'a mut [f32]; 14] = Default::default();
         for (k, v) in self.f32s.into_iter().enumerate() {
             (lo[k], hi[k]) = v.split_at_mut(mid);
         }
@@ -140,6 +141,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         pore,
         pressure,
         rho_air,
+        p_over_rho2_air,
     ] = out.f32s;
     for (k, &j) in sorted.iter().enumerate() {
         let p = particles[j as usize];
@@ -164,6 +166,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
                 } else {
                     p.rho
                 };
+                p_over_rho2_air[k] = p.p / (rho_air[k] * rho_air[k]);
             }
             Fields::Continuity => {
                 vol[k] = p.mass / p.rho;
@@ -203,6 +206,7 @@ impl CellView {
                 &mut self.pore,
                 &mut self.p,
                 &mut self.rho_air,
+                &mut self.p_over_rho2_air,
             ] {
                 v.resize(len, 0.0);
             }
@@ -223,6 +227,7 @@ impl CellView {
                 &mut self.pore[..n],
                 &mut self.p[..n],
                 &mut self.rho_air[..n],
+                &mut self.p_over_rho2_air[..n],
             ],
             phase: &mut self.phase[..n],
         };

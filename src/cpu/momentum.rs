@@ -166,13 +166,22 @@ pub fn momentum(s: &mut State) {
     if s.buf.control.done() {
         return;
     }
-    lane_pass(s, Fields::Momentum, FluidMomentum, |rate, acc| {
-        rate.acc = acc
-    });
+    // A scene of one fluid compiles the loop without the cross-fluid terms.
+    let span = s.buf.dispatch.range();
+    let phases = || s.buf.particles[span.clone()].iter().map(|p| p.phase);
+    let two_fluids = phases().any(|p| p == AIR) && phases().any(|p| p == WATER);
+    lane_pass(
+        s,
+        Fields::Momentum,
+        FluidMomentum { two_fluids },
+        |rate, acc| rate.acc = acc,
+    );
 }
 
 /// The fluid momentum lane loop, with the body force.
-struct FluidMomentum;
+struct FluidMomentum {
+    two_fluids: bool,
+}
 
 impl LaneLoop for FluidMomentum {
     type Out = [f32; 2];
@@ -184,7 +193,11 @@ impl LaneLoop for FluidMomentum {
         cell: [i32; 2],
         ids: [usize; GROUP],
     ) -> [[f32; 2]; GROUP] {
-        let mut accs = fluid_accelerations::<N, WENDLAND>(input, cell, ids);
+        let mut accs = if self.two_fluids {
+            fluid_accelerations::<N, WENDLAND, true>(input, cell, ids)
+        } else {
+            fluid_accelerations::<N, WENDLAND, false>(input, cell, ids)
+        };
         for q in 0..N {
             let g = body_force(input.params, &input.particles[ids[q]]);
             accs[q] = [accs[q][0] + g[0], accs[q][1] + g[1]];
@@ -208,8 +221,9 @@ struct Chunk {
     phase: [u32; LANES],
     nx: [f32; LANES],
     ny: [f32; LANES],
-    /// Walls' density as air meets them.
+    /// Walls' density as air meets them, and p / rho^2 at it.
     rho_air: [f32; LANES],
+    p_over_rho2_air: [f32; LANES],
 }
 
 /// What the pair terms need of particle i.
@@ -262,11 +276,15 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
         // material, its own volume), artificial viscosity (on a wall pair along the wall's
         // normal only), laminar viscosity (Morris) except on free-slip walls, one division
         // shared.
-        let wall_rho = if air_i { c.rho_air[l] } else { c.rho[l] };
-        let rho_j = if wall_j { wall_rho } else { c.rho[l] };
+        // Water meets a wall at the density `wall_state` wrote; air at its own (gathered).
+        let rho_j = if wall_j & air_i {
+            c.rho_air[l]
+        } else {
+            c.rho[l]
+        };
         let m_j = if wall_j { rho_j * c.vol[l] } else { c.mass[l] };
-        let p_over_rho2_j = if wall_j {
-            c.p[l] / (rho_j * rho_j)
+        let p_over_rho2_j = if wall_j & air_i {
+            c.p_over_rho2_air[l]
         } else {
             c.p_over_rho2[l]
         };
@@ -310,7 +328,7 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
 /// them (and their sums independent, so the core overlaps their divisions). A chunk without
 /// the other fluid skips its terms.
 #[inline(always)]
-fn fluid_accelerations<const N: usize, const WENDLAND: bool>(
+fn fluid_accelerations<const N: usize, const WENDLAND: bool, const TWO_FLUIDS: bool>(
     input: &Inputs,
     cell: [i32; 2],
     ids: [usize; GROUP],
@@ -369,10 +387,11 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool>(
                 nx: lanes(&view.nx, k0),
                 ny: lanes(&view.ny, k0),
                 rho_air: lanes(&view.rho_air, k0),
+                p_over_rho2_air: lanes(&view.p_over_rho2_air, k0),
             };
             for q in 0..N {
                 let o = &owners[q];
-                if c.phase.contains(&o.other) {
+                if TWO_FLUIDS && c.phase.contains(&o.other) {
                     chunk_terms::<true, WENDLAND>(o, &c, &sup, &mut acc[q]);
                 } else {
                     chunk_terms::<false, WENDLAND>(o, &c, &sup, &mut acc[q]);
