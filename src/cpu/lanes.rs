@@ -60,7 +60,7 @@ pub struct CellView {
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Fields {
     /// Momentum: positions, velocities, density, p / rho^2, pressure, mass, volume, wall
-    /// normals, walls' density in air and phase.
+    /// normals, walls' density and p / rho^2 in air, and phase.
     Momentum,
     /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and phase.
     Continuity,
