@@ -41,41 +41,42 @@ pub struct CellView {
     pub p_over_rho2: Vec<f32>,
     /// m / rho, likewise.
     pub vol: Vec<f32>,
+    /// Momentum: the mass water meets, rho V for a wall (the fluid at the wall's pressure).
     pub mass: Vec<f32>,
     /// Walls: their unit normal into the fluid (`wall_state`); zero for the rest.
     pub nx: Vec<f32>,
     pub ny: Vec<f32>,
     /// Continuity: 1 for pore water (a drag rate this step, `drag_coefficient`), else 0.
     pub pore: Vec<f32>,
-    /// Momentum: pressure.
+    /// Momentum in a scene with air: pressure; a wall's density in air at its pressure (the
+    /// density an air particle meets it with), p / rho^2 and rho V at it; the others' own.
     pub p: Vec<f32>,
-    /// Momentum: a wall's density in air at its pressure (the density an air particle meets
-    /// it with) and p / rho^2 at it; the others' own.
     pub rho_air: Vec<f32>,
     pub p_over_rho2_air: Vec<f32>,
+    pub mass_air: Vec<f32>,
     pub phase: Vec<u32>,
 }
 
 /// The fields of a [`CellView`] a pass reads: each pass gathers only what it needs.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Fields {
-    /// Momentum: positions, velocities, density, p / rho^2, pressure, mass, volume, wall
-    /// normals, walls' density and p / rho^2 in air, and phase.
-    Momentum,
+    /// Momentum: positions, velocities, density, p / rho^2, mass, volume, wall normals and
+    /// phase; with `air` (a scene with air), pressure and what air meets at a wall too.
+    Momentum { air: bool },
     /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and phase.
     Continuity,
 }
 
 /// The view's fields over one range of slots.
 struct FieldsMut<'a> {
-    f32s: [&'a mut [f32]; 14],
+    f32s: [&'a mut [f32]; 15],
     phase: &'a mut [u32],
 }
 
 impl<'a> FieldsMut<'a> {
     fn split_at(self, mid: usize) -> (FieldsMut<'a>, FieldsMut<'a>) {
-        let mut lo: [&'a mut [f32]; 14] = Default::default();
-        let mut hi: [&'a mut [f32]; 14] = Default::default();
+        let mut lo: [&'a mut [f32]; 15] = Default::default();
+        let mut hi: [&'a mut [f32]; 15] = Default::default();
         for (k, v) in self.f32s.into_iter().enumerate() {
             (lo[k], hi[k]) = v.split_at_mut(mid);
         }
@@ -142,31 +143,36 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         pressure,
         rho_air,
         p_over_rho2_air,
+        mass_air,
     ] = out.f32s;
     for (k, &j) in sorted.iter().enumerate() {
         let p = particles[j as usize];
         (x[k], y[k], vx[k], vy[k], rho[k]) = (p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.rho);
         out.phase[k] = p.phase;
         match fields {
-            Fields::Momentum => {
+            Fields::Momentum { air } => {
                 p_over_rho2[k] = p.p / (p.rho * p.rho);
-                pressure[k] = p.p;
-                mass[k] = p.mass;
                 vol[k] = p.mass / p.rho;
                 let wall = is_wall(p.phase);
+                // The WGSL loop's rho_j (m_j / rho_j) for a wall, as water meets it.
+                mass[k] = if wall { p.rho * vol[k] } else { p.mass };
                 let normal = if wall {
                     rates[j as usize].acc
                 } else {
                     [0.0; 2]
                 };
                 (nx[k], ny[k]) = (normal[0], normal[1]);
-                rho_air[k] = if wall {
-                    let air = &params.materials[AIR as usize];
-                    eos_density(p.p, air, params.background_pressure)
-                } else {
-                    p.rho
-                };
-                p_over_rho2_air[k] = p.p / (rho_air[k] * rho_air[k]);
+                if air {
+                    pressure[k] = p.p;
+                    (rho_air[k], mass_air[k]) = if wall {
+                        let air = &params.materials[AIR as usize];
+                        let rho = eos_density(p.p, air, params.background_pressure);
+                        (rho, rho * vol[k])
+                    } else {
+                        (p.rho, p.mass)
+                    };
+                    p_over_rho2_air[k] = p.p / (rho_air[k] * rho_air[k]);
+                }
             }
             Fields::Continuity => {
                 vol[k] = p.mass / p.rho;
@@ -207,6 +213,7 @@ impl CellView {
                 &mut self.p,
                 &mut self.rho_air,
                 &mut self.p_over_rho2_air,
+                &mut self.mass_air,
             ] {
                 v.resize(len, 0.0);
             }
@@ -228,6 +235,7 @@ impl CellView {
                 &mut self.p[..n],
                 &mut self.rho_air[..n],
                 &mut self.p_over_rho2_air[..n],
+                &mut self.mass_air[..n],
             ],
             phase: &mut self.phase[..n],
         };

@@ -166,21 +166,20 @@ pub fn momentum(s: &mut State) {
     if s.buf.control.done() {
         return;
     }
-    // A scene of one fluid compiles the loop without the cross-fluid terms.
+    // A scene without air gathers and compiles the loop without air's terms.
     let span = s.buf.dispatch.range();
-    let phases = || s.buf.particles[span.clone()].iter().map(|p| p.phase);
-    let two_fluids = phases().any(|p| p == AIR) && phases().any(|p| p == WATER);
+    let air = s.buf.particles[span].iter().any(|p| p.phase == AIR);
     lane_pass(
         s,
-        Fields::Momentum,
-        FluidMomentum { two_fluids },
+        Fields::Momentum { air },
+        FluidMomentum { air },
         |rate, acc| rate.acc = acc,
     );
 }
 
 /// The fluid momentum lane loop, with the body force.
 struct FluidMomentum {
-    two_fluids: bool,
+    air: bool,
 }
 
 impl LaneLoop for FluidMomentum {
@@ -193,7 +192,7 @@ impl LaneLoop for FluidMomentum {
         cell: [i32; 2],
         ids: [usize; GROUP],
     ) -> [[f32; 2]; GROUP] {
-        let mut accs = if self.two_fluids {
+        let mut accs = if self.air {
             fluid_accelerations::<N, WENDLAND, true>(input, cell, ids)
         } else {
             fluid_accelerations::<N, WENDLAND, false>(input, cell, ids)
@@ -206,6 +205,15 @@ impl LaneLoop for FluidMomentum {
     }
 }
 
+/// A chunk's density, p / rho^2 and mass as one fluid meets them (a wall as that fluid at the
+/// wall's pressure).
+#[derive(Clone, Copy)]
+struct Met {
+    rho: [f32; LANES],
+    p_over_rho2: [f32; LANES],
+    mass: [f32; LANES],
+}
+
 /// One chunk of candidates for the fluid momentum sums, loaded once for a cell's group.
 struct Chunk {
     in_row: u32,
@@ -213,23 +221,22 @@ struct Chunk {
     y: [f32; LANES],
     vx: [f32; LANES],
     vy: [f32; LANES],
-    rho: [f32; LANES],
-    p_over_rho2: [f32; LANES],
-    p: [f32; LANES],
-    mass: [f32; LANES],
     vol: [f32; LANES],
     phase: [u32; LANES],
     nx: [f32; LANES],
     ny: [f32; LANES],
-    /// Walls' density as air meets them, and p / rho^2 at it.
-    rho_air: [f32; LANES],
-    p_over_rho2_air: [f32; LANES],
+    /// As water meets the candidates, and as air does (in a scene with air, else water's).
+    water: Met,
+    air: Met,
+    /// Pressure (in a scene with air, for the cross-fluid terms).
+    p: [f32; LANES],
 }
 
 /// What the pair terms need of particle i.
 #[derive(Clone, Copy, Default)]
 struct Owner {
     pi: Particle,
+    air: bool,
     visc_coef: f32,
     lam_coef: f32,
     p_over_rho2: f32,
@@ -240,11 +247,13 @@ struct Owner {
 }
 
 /// Adds the pair terms of one chunk to particle i's lane sums: the WGSL loop's terms (its own
-/// fluid and walls; with `CROSS`, the other fluid's volume form too), branch-free.
+/// fluid and walls, `met` as i's fluid meets them; with `CROSS`, the other fluid's volume form
+/// too), branch-free.
 #[inline(always)]
 fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
     o: &Owner,
     c: &Chunk,
+    met: &Met,
     sup: &Support,
     acc: &mut [[f32; LANES]; 2],
 ) {
@@ -257,38 +266,24 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
     } = *sup;
     let pi = o.pi;
     let [acc_x, acc_y] = acc;
-    let air_i = pi.phase == AIR;
     for l in 0..LANES {
         let r = [pi.pos[0] - c.x[l], pi.pos[1] - c.y[l]];
         let r2 = dot(r, r);
         let wall_j = is_wall(c.phase[l]);
-        let own = c.phase[l] == pi.phase;
+        let same = wall_j | (c.phase[l] == pi.phase);
         let other = CROSS & (c.phase[l] == o.other);
         let pair = ((l as u32) < c.in_row) & (r2 < support2) & (r2 != 0.0);
         // Masked lanes take r = 2h so nothing below divides by zero.
-        let near = pair & (wall_j | own | other);
+        let near = pair & (same | other);
+        let same = pair & same;
         let r2 = if near { r2 } else { support2 };
         let rr = r2.sqrt();
         let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
         let grad = [r[0] * s, r[1] * s];
         let v = [pi.vel[0] - c.vx[l], pi.vel[1] - c.vy[l]];
-        // The WGSL loop's terms: a wall as the fluid at its pressure (its density in i's
-        // material, its own volume), artificial viscosity (on a wall pair along the wall's
-        // normal only), laminar viscosity (Morris) except on free-slip walls, one division
-        // shared.
-        // Water meets a wall at the density `wall_state` wrote; air at its own (gathered).
-        let rho_j = if wall_j & air_i {
-            c.rho_air[l]
-        } else {
-            c.rho[l]
-        };
-        let m_j = if wall_j { rho_j * c.vol[l] } else { c.mass[l] };
-        let p_over_rho2_j = if wall_j & air_i {
-            c.p_over_rho2_air[l]
-        } else {
-            c.p_over_rho2[l]
-        };
-        let rho_sum = pi.rho + rho_j;
+        // The WGSL loop's terms: artificial viscosity (on a wall pair along the wall's normal
+        // only), laminar viscosity (Morris) except on free-slip walls, one division shared.
+        let rho_sum = pi.rho + met.rho[l];
         let d = 1.0 / ((r2 + eps) * rho_sum);
         let normal = [c.nx[l], c.ny[l]];
         let vr = if wall_j {
@@ -297,8 +292,7 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
             dot(v, r)
         };
         let visc = o.visc_coef * vr.min(0.0) * d;
-        let same = pair & (wall_j | own);
-        let f = m_j * (o.p_over_rho2 + p_over_rho2_j + visc);
+        let f = met.mass[l] * (o.p_over_rho2 + met.p_over_rho2[l] + visc);
         let f = if same { f } else { 0.0 };
         acc_x[l] -= f * grad[0];
         acc_y[l] -= f * grad[1];
@@ -310,7 +304,7 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
         if CROSS {
             // The other fluid (Hu & Adams 2006), as the WGSL loop writes it.
             let vv = (o.vol * o.vol + c.vol[l] * c.vol[l]) / pi.mass;
-            let p_ij = (c.rho[l] * pi.p + pi.rho * c.p[l]) / (pi.rho + c.rho[l]);
+            let p_ij = (met.rho[l] * pi.p + pi.rho * c.p[l]) / (pi.rho + met.rho[l]);
             let f = if pair & other { vv * p_ij } else { 0.0 };
             acc_x[l] -= f * grad[0];
             acc_y[l] -= f * grad[1];
@@ -325,10 +319,11 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
 /// Pressure and viscous accelerations of the first `N` of the water or air particles `ids`,
 /// which share the cell with coordinates `cell`, from their own material, the other fluid and
 /// the walls: the WGSL loop's pair terms, summed in lanes, each chunk loaded once for all of
-/// them (and their sums independent, so the core overlaps their divisions). A chunk without
-/// the other fluid skips its terms.
+/// them (and their sums independent, so the core overlaps their divisions). Without `AIR` (a
+/// scene of water only) the loop reads nothing of air's; a chunk without the other fluid skips
+/// its terms.
 #[inline(always)]
-fn fluid_accelerations<const N: usize, const WENDLAND: bool, const TWO_FLUIDS: bool>(
+fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: bool>(
     input: &Inputs,
     cell: [i32; 2],
     ids: [usize; GROUP],
@@ -351,6 +346,7 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const TWO_FLUIDS: b
         let mu_sum = mat.viscosity + mu_j;
         owners[q] = Owner {
             pi,
+            air: pi.phase == AIR,
             visc_coef: 2.0 * (-mat.alpha * mat.c0 * sup.h),
             lam_coef: 2.0 * mat.viscosity / pi.rho,
             p_over_rho2: pi.p / (pi.rho * pi.rho),
@@ -371,6 +367,20 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const TWO_FLUIDS: b
         cell_count,
         #[inline(always)]
         |k0, end| {
+            let water = Met {
+                rho: lanes(&view.rho, k0),
+                p_over_rho2: lanes(&view.p_over_rho2, k0),
+                mass: lanes(&view.mass, k0),
+            };
+            let air = if WITH_AIR {
+                Met {
+                    rho: lanes(&view.rho_air, k0),
+                    p_over_rho2: lanes(&view.p_over_rho2_air, k0),
+                    mass: lanes(&view.mass_air, k0),
+                }
+            } else {
+                water
+            };
             // Lanes of this row (a 32-bit bound, like the other lane tests: no mask packing).
             let c = Chunk {
                 in_row: (end - k0) as u32,
@@ -378,23 +388,29 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const TWO_FLUIDS: b
                 y: lanes(&view.y, k0),
                 vx: lanes(&view.vx, k0),
                 vy: lanes(&view.vy, k0),
-                rho: lanes(&view.rho, k0),
-                p_over_rho2: lanes(&view.p_over_rho2, k0),
-                p: lanes(&view.p, k0),
-                mass: lanes(&view.mass, k0),
                 vol: lanes(&view.vol, k0),
                 phase: lanes(&view.phase, k0),
                 nx: lanes(&view.nx, k0),
                 ny: lanes(&view.ny, k0),
-                rho_air: lanes(&view.rho_air, k0),
-                p_over_rho2_air: lanes(&view.p_over_rho2_air, k0),
+                water,
+                air,
+                p: if WITH_AIR {
+                    lanes(&view.p, k0)
+                } else {
+                    [0.0; LANES]
+                },
             };
             for q in 0..N {
                 let o = &owners[q];
-                if TWO_FLUIDS && c.phase.contains(&o.other) {
-                    chunk_terms::<true, WENDLAND>(o, &c, &sup, &mut acc[q]);
+                if !WITH_AIR {
+                    chunk_terms::<false, WENDLAND>(o, &c, &c.water, &sup, &mut acc[q]);
                 } else {
-                    chunk_terms::<false, WENDLAND>(o, &c, &sup, &mut acc[q]);
+                    let met = if o.air { &c.air } else { &c.water };
+                    if c.phase.contains(&o.other) {
+                        chunk_terms::<true, WENDLAND>(o, &c, met, &sup, &mut acc[q]);
+                    } else {
+                        chunk_terms::<false, WENDLAND>(o, &c, met, &sup, &mut acc[q]);
+                    }
                 }
             }
         },
