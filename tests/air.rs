@@ -45,8 +45,8 @@ fn phase_masses(particles: &[sph3::state::Particle]) -> [(usize, f64); 2] {
 /// rising-bubble case, no gravity), held from 0.5 to 1.0 on the CPU path: the pressure inside
 /// less the liquid's, averaged over the hold, within 5 % of Laplace's sigma / R = 98; the
 /// spurious currents below 5e-3 (2e-3 of the capillary speed sigma / mu_liquid); each fluid's
-/// particles and mass exactly as they started. The GPU runs the first 0.05 s (lavapipe runs
-/// it at a fifth of the CPU path's rate) and its probes agree with the CPU path's within
+/// particles and mass exactly as they started. The GPU runs the first 0.02 s (lavapipe runs
+/// it 5 to 20 times slower than the CPU path) and its probes agree with the CPU path's within
 /// 0.1 % of the jump.
 #[test]
 fn a_bubble_at_rest_holds_the_laplace_jump() {
@@ -59,7 +59,7 @@ fn a_bubble_at_rest_holds_the_laplace_jump() {
     let mut early = None;
     for backend in common::backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
-        sim.advance_to(0.05).unwrap();
+        sim.advance_to(0.02).unwrap();
         let state = sim.snapshot().unwrap();
         let first = jump(&sim, &state);
         let Some(cpu_first) = early else {
@@ -85,7 +85,7 @@ fn a_bubble_at_rest_holds_the_laplace_jump() {
             assert!(fastest < 5e-3, "spurious currents {fastest}");
             continue;
         };
-        eprintln!("{backend:?}: jump at 0.05 s {first:.3} Pa, CPU path {cpu_first:.3} Pa");
+        eprintln!("{backend:?}: jump at 0.02 s {first:.3} Pa, CPU path {cpu_first:.3} Pa");
         assert!(
             (first - cpu_first).abs() < 1e-3 * 98.0,
             "{first} vs {cpu_first}"
@@ -119,7 +119,7 @@ fn bubble_record(scene: &Scene, end: f64) -> (Vec<[f64; 4]>, Snapshot) {
 /// largest rise velocity within 5 % of 0.2417 and reached within 0.05 of t = 0.921; each
 /// fluid's particles and mass exact; no particle of one fluid caught in the other. The
 /// smallest circularity is printed beside the benchmark's 0.9013 (the 3 % is not met at
-/// this resolution: see docs/validation.md). The GPU runs 0.1 s, and its bubble's centroid,
+/// this resolution: see docs/validation.md). The GPU runs 0.04 s, and its bubble's centroid,
 /// rise velocity and circularity agree with the CPU path's (within 1e-5, 1 % and 1e-3).
 #[test]
 fn hysing_test_case_1_at_40_particles_per_diameter() {
@@ -155,7 +155,7 @@ fn hysing_test_case_1_at_40_particles_per_diameter() {
     let mut early: Option<[f64; 3]> = None;
     for backend in common::backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
-        sim.advance_to(0.1).unwrap();
+        sim.advance_to(0.04).unwrap();
         let state = sim.snapshot().unwrap();
         assert_eq!(sim.health().unwrap().bad, HEALTHY, "{backend:?}");
         assert_eq!(
@@ -165,7 +165,7 @@ fn hysing_test_case_1_at_40_particles_per_diameter() {
         assert_eq!(caught_particles(&scene, &state.particles), 0, "{backend:?}");
         let o = ["centroid_y", "rise_velocity", "circularity"]
             .map(|name| observed(&scene, &state, sim.time(), name).unwrap());
-        eprintln!("{backend:?} at 0.1 s: centroid, rise velocity, circularity {o:?}");
+        eprintln!("{backend:?} at 0.04 s: centroid, rise velocity, circularity {o:?}");
         match early {
             None => early = Some(o),
             Some(cpu) => {

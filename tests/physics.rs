@@ -46,10 +46,6 @@ fn run(scene: &Scene, backend: BackendChoice, end: f64, every: f64) -> Vec<(f64,
     out
 }
 
-fn gpu_or_skip() -> bool {
-    common::gpu().is_some()
-}
-
 // ---------------------------------------------------------------- dam break
 
 const A: f64 = 0.05715;
@@ -132,9 +128,20 @@ fn dam_break_cpu_conserves_and_meets_martin_moyce_on_their_clock() {
     }
 }
 
+/// The GPU: the first 0.05 s at a/dx = 40 against the CPU path's particles, within 1e-3 of
+/// rho g a, dx and sqrt(g a); with SPH_GPU_FULL=1 the whole validation too, its fronts within
+/// 2 % of the CPU path's.
 #[test]
 fn dam_break_gpu_conserves_meets_martin_moyce_and_agrees_with_cpu() {
-    if !gpu_or_skip() {
+    let scene = dam_scene(40.0);
+    common::assert_gpu_window(
+        &scene,
+        0.05,
+        "dam break",
+        1000.0 * 9.81 * A,
+        (9.81 * A).sqrt(),
+    );
+    if !common::gpu_full() {
         return;
     }
     for across in [25.0, 40.0] {
@@ -262,11 +269,14 @@ fn hydrostatic_tank_holds_on_cpu() {
     check_tank(&scene, &run);
 }
 
+/// The GPU: the tank's first 0.1 s against the CPU path's particles, within 1e-3 of rho g H,
+/// dx and sqrt(g H); with SPH_GPU_FULL=1 the whole validation too.
 #[test]
 fn hydrostatic_tank_holds_on_gpu() {
-    if !gpu_or_skip() {
-        return;
+    let scene = common::case_with("hydrostatic", |_| {});
+    common::assert_gpu_window(&scene, 0.1, "tank", 1000.0 * 9.81 * H, (9.81 * H).sqrt());
+    if common::gpu_full() {
+        let (scene, run) = tank(BackendChoice::Gpu);
+        check_tank(&scene, &run);
     }
-    let (scene, run) = tank(BackendChoice::Gpu);
-    check_tank(&scene, &run);
 }

@@ -171,7 +171,9 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
         x >= reach && x <= width - reach && y >= reach && y <= top - reach
     };
     let surface0 = surface_height(&scene, &scene.particles, SOIL, 0.2);
-    for backend in common::backends() {
+    let p_scale = RHO_W * G * water_top;
+    common::assert_gpu_window(&scene, 0.02, "submerged layer", p_scale, (G * depth).sqrt());
+    for backend in common::validation_backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
         sim.advance_to(0.1)
             .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
@@ -277,6 +279,12 @@ fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
     assert_eq!(heave(&scene, &scene.particles, SOIL, span), 0.0);
 }
 
+/// The speed scale of the pressure waves a head sets going: g level / c0, the water's particle
+/// speed in a wave that carries rho_w g level.
+fn acoustic_speed(scene: &Scene, level: f64) -> f64 {
+    G * level / scene.material(WATER).unwrap().c0
+}
+
 /// Piezometric head p / (rho_w g) + y of the water at `point`.
 fn head_at(scene: &Scene, ps: &[Particle], point: [f64; 2]) -> f64 {
     probe(scene, ps, Some(WATER), Quantity::Pressure, point) / (RHO_W * G) + point[1]
@@ -329,7 +337,9 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
     let scene = common::case_with("darcy_column", |_| {});
     let level = scene.heads[0].schedule[0][1];
     let (width, span) = (0.1, [0.0, 0.1]);
-    for backend in common::backends() {
+    let v_scale = acoustic_speed(&scene, level);
+    common::assert_gpu_window(&scene, 0.02, "Darcy column", RHO_W * G * level, v_scale);
+    for backend in common::validation_backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
         sim.advance_to(0.4)
             .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
@@ -409,7 +419,10 @@ fn quick_condition_heaves_at_the_critical_gradient() {
     let scene = common::case_with("quick_condition", |_| {});
     let i_cr = (2.65 - 1.0) / 1.7;
     let threshold = 0.02 * scene.dx;
-    for backend in common::backends() {
+    let level = scene.heads[0].schedule[0][1];
+    let v_scale = acoustic_speed(&scene, level);
+    common::assert_gpu_window(&scene, 0.02, "quick condition", RHO_W * G * level, v_scale);
+    for backend in common::validation_backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
         let (mut onset, mut below, mut last) = (None, 0.0f64, (0.0, 0.0));
         for k in 1..=90 {

@@ -25,7 +25,7 @@ fn geometry() -> SheetPileBox {
 /// on the CPU path: the pore pressure within 3 % of rho_w g h of the Laplace solution at every
 /// lattice point of the sand 2h from walls and pile; the exit gradient largest at the pile; no
 /// heave (below 0.02 dx); the run healthy throughout. The GPU (lavapipe runs this case at a
-/// quarter of the CPU path's rate) runs the first 0.1 s, the head rising, and its pore
+/// tenth of the CPU path's rate on two cores) runs the first 0.03 s, the head rising, and its pore
 /// pressures at the same points lie within 0.5 % of rho_w g h of the CPU path's.
 #[test]
 fn seepage_under_the_pile_matches_the_laplace_solution() {
@@ -42,7 +42,7 @@ fn seepage_under_the_pile_matches_the_laplace_solution() {
     let mut early = None;
     for backend in common::backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
-        sim.advance_to(0.1)
+        sim.advance_to(0.03)
             .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
         let state = sim.snapshot().unwrap();
         let Some(cpu) = &early else {
@@ -77,9 +77,9 @@ fn seepage_under_the_pile_matches_the_laplace_solution() {
             assert!(heave.abs() < 0.02 * DX, "{backend:?}: heave {heave}");
             continue;
         };
-        // Against the CPU path's pressures at 0.1 s: the same measure, each backend's field
+        // Against the CPU path's pressures at 0.03 s: the same measure, each backend's field
         // against the Laplace solution for the level then held, differenced point by point.
-        let h_then = observed(&scene, &state, 0.1, "head_loss").unwrap();
+        let h_then = observed(&scene, &state, 0.03, "head_loss").unwrap();
         let field = |ps| pressure_field(&laplace, &scene, ps, [h_then, DOWNSTREAM_LEVEL], clear);
         let (a, b) = (field(&cpu.particles), field(&state.particles));
         let off = a
@@ -88,7 +88,7 @@ fn seepage_under_the_pile_matches_the_laplace_solution() {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         eprintln!(
-            "{backend:?} at t = 0.1 s: pore pressures within {:.3} % of the CPU path's",
+            "{backend:?} at t = 0.03 s: pore pressures within {:.3} % of the CPU path's",
             100.0 * off
         );
         assert!(

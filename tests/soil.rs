@@ -110,7 +110,9 @@ fn granular_collapse_fails_at_the_rankine_angle_and_comes_to_rest() {
     let scene = collapse_scene();
     let dx = scene.dx;
     let expected = 45.0 + PHI_DEG / 2.0;
-    for backend in common::backends() {
+    let rho = scene.material(SOIL).unwrap().rho0;
+    common::assert_gpu_window(&scene, 0.02, "collapse", rho * G * H0, (G * H0).sqrt());
+    for backend in common::validation_backends() {
         let states = run(&scene, backend, &[0.02, 1.0]);
         let (initial, early, last) = (&states[0].0, &states[1].0, &states[2].0);
         let angle = failure_angle(initial, early, dx);
@@ -261,7 +263,8 @@ fn soil_layer_stays_at_rest_under_its_own_weight() {
     let (depth, width) = (0.2, 0.4);
     let rho = scene.material(SOIL).unwrap().rho0;
     let (dx, reach) = (scene.dx, 2.0 * scene.h);
-    for backend in common::backends() {
+    common::assert_gpu_window(&scene, 0.05, "layer", rho * G * depth, (G * depth).sqrt());
+    for backend in common::validation_backends() {
         let states = run(&scene, backend, &[0.3]);
         let (ps, soil) = &states[1];
         let mut worst = 0.0f64;
@@ -350,7 +353,9 @@ fn elastic_column_settles_by_rho_g_h2_over_2m() {
     let mat = scene.material(SOIL).unwrap();
     let model = mat.soil.unwrap();
     let m = model.constrained_modulus();
-    for backend in common::backends() {
+    let p_scale = mat.rho0 * G * depth;
+    common::assert_gpu_window(&scene, 0.05, "column", p_scale, (G * depth).sqrt());
+    for backend in common::validation_backends() {
         let states = run(&scene, backend, &[0.3]);
         let (start, end) = (&states[0].0, &states[1].0);
         let top = start

@@ -34,6 +34,103 @@ pub fn backends() -> Vec<sph3::BackendChoice> {
     out
 }
 
+/// Whether the GPU runs each validation case to its end: SPH_GPU_FULL=1 (a hardware GPU;
+/// `benches/device.sh` sets it). Otherwise a validation runs to its end on the CPU path and
+/// the GPU runs the case's first steps, compared there with the CPU path ([`gpu_window`]):
+/// lavapipe runs the passes 10 to 30 times slower than the CPU path on CI's two cores.
+pub fn gpu_full() -> bool {
+    std::env::var("SPH_GPU_FULL").as_deref() == Ok("1")
+}
+
+/// The backends a validation case runs to its end on: the CPU path, and with SPH_GPU_FULL=1
+/// the GPU (which must then open).
+pub fn validation_backends() -> Vec<sph3::BackendChoice> {
+    let mut out = vec![sph3::BackendChoice::Cpu];
+    if gpu_full() {
+        gpu().expect("SPH_GPU_FULL=1 needs a GPU adapter");
+        out.push(sph3::BackendChoice::Gpu);
+    }
+    out
+}
+
+/// The largest differences of the GPU's moving particles from the CPU path's after the same
+/// run.
+#[derive(Debug, Clone, Copy)]
+pub struct Agreement {
+    pub steps: u64,
+    /// Pa, m, m/s.
+    pub pressure: f64,
+    pub position: f64,
+    pub velocity: f64,
+    /// The particle of the largest pressure difference: its phase and CPU position.
+    pub worst: (u32, [f32; 2]),
+}
+
+impl Agreement {
+    /// Prints the differences and asserts each is within its bound (Pa, m, m/s).
+    pub fn assert_within(&self, what: &str, pressure: f64, position: f64, velocity: f64) {
+        eprintln!(
+            "{what}: GPU against the CPU path after {} steps: pressure within {:.3e} Pa \
+             (phase {} at {:?}), position {:.3e} m, velocity {:.3e} m/s",
+            self.steps, self.pressure, self.worst.0, self.worst.1, self.position, self.velocity
+        );
+        assert!(
+            self.pressure <= pressure && self.position <= position && self.velocity <= velocity,
+            "{what}: the GPU is off the CPU path by {self:?}, bounds {pressure} Pa, {position} m, \
+             {velocity} m/s"
+        );
+    }
+}
+
+/// Runs `scene` to `t` on the CPU path and on the GPU (None without an adapter, which
+/// SPH_REQUIRE_GPU=1 makes a failure) and compares their particles.
+pub fn gpu_window(scene: &sph3::Scene, t: f64) -> Option<Agreement> {
+    gpu()?;
+    let run = |backend| {
+        let mut sim = sph3::Simulation::new(scene.clone(), backend).unwrap();
+        sim.advance_to(t)
+            .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
+        (sim.particles().unwrap(), sim.steps().unwrap())
+    };
+    let (cpu, steps) = run(sph3::BackendChoice::Cpu);
+    let (gpu, _) = run(sph3::BackendChoice::Gpu);
+    assert_eq!(cpu.len(), gpu.len());
+    let mut a = Agreement {
+        steps,
+        pressure: 0.0,
+        position: 0.0,
+        velocity: 0.0,
+        worst: (0, [0.0; 2]),
+    };
+    // The moving particles: a wall's state is rebuilt from them each step (a wall particle
+    // whose only fluid neighbour sits at 2h, the support's edge, flips between that
+    // neighbour's pressure and none as rounding moves it; its kernel gradient there is zero).
+    let moving = cpu
+        .iter()
+        .zip(&gpu)
+        .filter(|(c, _)| sph3::state::is_moving(c.phase));
+    for (c, g) in moving {
+        let d = |u: [f32; 2], v: [f32; 2]| ((u[0] - v[0]) as f64).hypot((u[1] - v[1]) as f64);
+        let dp = (c.p as f64 - g.p as f64).abs();
+        if dp > a.pressure {
+            (a.pressure, a.worst) = (dp, (c.phase, c.pos));
+        }
+        a.position = a.position.max(d(c.pos, g.pos));
+        a.velocity = a.velocity.max(d(c.vel, g.vel));
+    }
+    Some(a)
+}
+
+/// [`gpu_window`] to `t`, every difference within 1e-3 of the case's scales: a pressure
+/// `p_scale` (Pa), the particle spacing and a speed `v_scale` (m/s). Rounding alone sets them
+/// apart over a window, so a bound a thousand times tighter than the physics still holds.
+pub fn assert_gpu_window(scene: &sph3::Scene, t: f64, what: &str, p_scale: f64, v_scale: f64) {
+    if let Some(a) = gpu_window(scene, t) {
+        let tol = 1e-3;
+        a.assert_within(what, tol * p_scale, tol * scene.dx, tol * v_scale);
+    }
+}
+
 /// Replaces the GPU backend's whole state with the CPU backend's, buffer by buffer (the same
 /// layout); the per-pass ranges are the GPU's own, built from the same scene.
 pub fn load_from(gpu: &GpuBackend, cpu: &CpuBackend) {
