@@ -99,6 +99,9 @@ fn main() -> ExitCode {
             profile,
             render,
         } => load(&case, !quiet).and_then(|scene| {
+            for w in scene.warnings() {
+                eprintln!("warning: {w}");
+            }
             let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
             let opts = RunOptions {
                 backend: match backend {
@@ -184,6 +187,9 @@ fn check_report(s: &sph3::Scene) -> String {
             ),
             None => writeln!(out, ", viscosity {} Pa s, delta {}", m.viscosity, m.delta),
         };
+    }
+    for w in s.warnings() {
+        let _ = writeln!(out, "  warning: {w}");
     }
     if s.surface_tension > 0.0 || s.background_pressure > 0.0 {
         let _ = writeln!(

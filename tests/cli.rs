@@ -42,6 +42,7 @@ fn every_case_file_loads() {
         if path.extension().is_some_and(|e| e == "json") {
             let scene = sph3::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
             assert!(scene.moving_count() > 0, "{}", path.display());
+            assert_eq!(scene.warnings(), Vec::<String>::new(), "{}", path.display());
             n += 1;
         }
     }
@@ -430,6 +431,36 @@ fn run_writes_summary_observables_and_paraview_frames() {
     assert!(out.join("frames/hydrostatic_speed_0000.png").exists());
     assert!(out.join("hydrostatic_speed.png").exists());
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// A wall thinner than the kernel's support 2h loads, with a warning naming it and its
+/// thickness, which `check` prints: the rising bubble at twice its spacing, whose 0.05 m walls
+/// are then h thick, and a tank of one layer.
+#[test]
+fn a_wall_thinner_than_the_support_is_warned() {
+    let mut v = case_json("rising_bubble");
+    v["particle_spacing"] = serde_json::json!(0.025);
+    let scene = parse_scene(&v.to_string(), "case.json").unwrap();
+    let warnings = scene.warnings();
+    assert_eq!(warnings.len(), 4, "{warnings:?}");
+    assert_mentions(&warnings[0], &["walls[0]", "0.05 m thick", "2h = 0.1 m"]);
+    let path = common::temp_out("thin-wall", sph3::BackendChoice::Cpu).with_extension("json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_sph3"))
+        .args(["check", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert_mentions(
+        &String::from_utf8_lossy(&out.stdout),
+        &["warning: walls[3]", "less than the kernel's support"],
+    );
+    let _ = std::fs::remove_file(&path);
+    let mut tank = case_json("dam_break");
+    tank["walls"][0]["layers"] = serde_json::json!(1);
+    let scene = parse_scene(&tank.to_string(), "case.json").unwrap();
+    assert_eq!(scene.warnings().len(), 1);
+    assert_mentions(&scene.warnings()[0], &["walls[0]", "thick"]);
 }
 
 #[test]

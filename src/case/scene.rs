@@ -454,6 +454,32 @@ impl Scene {
     pub fn material(&self, slot: u32) -> Option<&Material> {
         self.materials.get(slot as usize).and_then(|m| m.as_ref())
     }
+
+    /// What in the scene is legal but likely wrong, one line each: a tank or rectangular wall
+    /// thinner than the kernel's support 2h (the particles beside it meet a partial wall and
+    /// can cross it when they hit it fast).
+    pub fn warnings(&self) -> Vec<String> {
+        let support = 2.0 * self.h;
+        let mut out = Vec::new();
+        for (w, (region, _)) in self.wall_regions.iter().enumerate() {
+            let thickness = match region {
+                Region::Tank { thickness, .. } => *thickness,
+                Region::Rect(r) => (r.max[0] - r.min[0]).min(r.max[1] - r.min[1]),
+                Region::Polygon(_) | Region::Circle(_) => continue,
+            };
+            // Lattice rounding: a wall of 2h within a hundredth of dx is 2h.
+            if thickness < support - 0.01 * self.dx {
+                // To the nanometre, without the sums' rounding (1.05 - 1.0).
+                let nm = |v: f64| (v * 1e9).round() / 1e9;
+                let (thickness, support) = (nm(thickness), nm(support));
+                out.push(format!(
+                    "walls[{w}] is {thickness} m thick, less than the kernel's support 2h = \
+                     {support} m: particles beside it meet a partial wall and can cross it"
+                ));
+            }
+        }
+        out
+    }
 }
 
 #[cfg(test)]
