@@ -56,6 +56,23 @@ pub fn kernel_grad_of<const WENDLAND: bool>(r: f32, inv_r: f32, inv_h: f32, norm
     dw * inv_r
 }
 
+/// [`kernel_w`] for a kernel known at compile time (`WENDLAND`: Wendland C2, else the cubic
+/// B-spline), branch-free for lane loops, bit for bit the same inside the support (the caller
+/// masks r >= 2h).
+#[inline(always)]
+pub fn kernel_w_of<const WENDLAND: bool>(r: f32, h: f32, norm: f32) -> f32 {
+    let s = r / h;
+    if WENDLAND {
+        let t = 1.0 - 0.5 * s;
+        norm * t * t * t * t * (2.0 * s + 1.0)
+    } else {
+        let t = 2.0 - s;
+        let inner = norm * (1.0 - 1.5 * s * s + 0.75 * s * s * s);
+        let outer = norm * 0.25 * t * t * t;
+        if s < 1.0 { inner } else { outer }
+    }
+}
+
 /// Dot product in the order WGSL's `dot` is twinned with.
 #[inline]
 pub fn dot(a: [f32; 2], b: [f32; 2]) -> f32 {

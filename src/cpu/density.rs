@@ -59,6 +59,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
         view,
         cell_count,
         cell_start,
+        ..
     } = *input;
     let Support {
         h,

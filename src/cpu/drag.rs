@@ -1,10 +1,15 @@
-//! CPU twin of `shaders/drag.wgsl`: the pairwise implicit soil-water drag of Eq. (7).
+//! CPU twin of `shaders/drag.wgsl`: the pairwise implicit soil-water drag of Eq. (7), its
+//! neighbour loops in lanes (`lanes.rs`).
 
 use rayon::prelude::*;
 
-use super::{State, simd};
-use crate::kernel::{Support, for_neighbours, volume_weight};
-use crate::state::{SOIL, WATER};
+use super::State;
+use super::lanes::{
+    CellView, Fields, GROUP, Inputs, LANES, LaneLoop, Lanes, for_cell_chunks, lane_results,
+    lane_sum, lanes,
+};
+use crate::kernel::{Support, dot, kernel_w_of};
+use crate::state::{Particle, SOIL, WATER};
 
 /// The partner phase of a drag pair: water for soil, soil for water.
 fn partner(phase: u32) -> Option<u32> {
@@ -15,36 +20,139 @@ fn partner(phase: u32) -> Option<u32> {
     }
 }
 
-/// 1 / max(M_i, M_j): a pair's share of the drag, corrected where walls cut both layers.
-fn pair_scale(own: &[f32], i: usize, j: usize) -> f32 {
-    1.0 / own[i].max(own[j])
+/// V_j W_ij of the lanes of the chunk at `k0` (a row ending at `end`) for a particle at `pos`,
+/// the lanes outside the row, the support or `phase` zero: bit for bit the scalar
+/// `volume_weight` of each pair.
+#[inline(always)]
+fn volume_weights<const WENDLAND: bool>(
+    view: &CellView,
+    k0: usize,
+    end: usize,
+    pos: [f32; 2],
+    phase: u32,
+    sup: &Support,
+    norm: f32,
+) -> Lanes {
+    let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
+    let (vol, ph) = (lanes(&view.vol, k0), lanes(&view.phase, k0));
+    let in_row = (end - k0) as u32;
+    let mut out = [0.0f32; LANES];
+    for l in 0..LANES {
+        let r = [pos[0] - x[l], pos[1] - y[l]];
+        let r2 = dot(r, r);
+        let keep = ((l as u32) < in_row) & (r2 < sup.support2) & (ph[l] == phase);
+        let w = vol[l] * kernel_w_of::<WENDLAND>(r2.sqrt(), sup.h, norm);
+        out[l] = if keep { w } else { 0.0 };
+    }
+    out
+}
+
+/// The drag passes' lane loops: one per pass, over the first `N` of a cell's group.
+#[derive(Clone, Copy)]
+enum DragLoop {
+    /// M_i over i's own layer.
+    Own,
+    /// beta_i, from each particle's M.
+    Coefficient,
+    /// dv_i, from each particle's M and beta, at step `dt`.
+    Exchange { dt: f32 },
+}
+
+impl LaneLoop for DragLoop {
+    type Out = [f32; 2];
+
+    #[inline(always)]
+    fn sums<const N: usize, const WENDLAND: bool>(
+        &self,
+        input: &Inputs,
+        cell: [i32; 2],
+        ids: [usize; GROUP],
+    ) -> [[f32; 2]; GROUP] {
+        let Inputs {
+            params,
+            particles,
+            drag_rate: beta,
+            own_volume: own,
+            view,
+            cell_count,
+            cell_start,
+        } = *input;
+        let sup = Support::of(params);
+        let norm = params.kernel_norm;
+        let mut acc = [[[0.0f32; LANES]; 2]; N];
+        let mut pis = [Particle::default(); N];
+        // The layer each sum runs over: i's own, or its partner's (none: an empty sum).
+        let mut target = [u32::MAX; N];
+        let mut inv_own = [0.0f32; N];
+        for q in 0..N {
+            pis[q] = particles[ids[q]];
+            inv_own[q] = 1.0 / own.get(ids[q]).copied().unwrap_or(0.0);
+            target[q] = match self {
+                DragLoop::Own => partner(pis[q].phase).map(|_| pis[q].phase),
+                _ => partner(pis[q].phase),
+            }
+            .unwrap_or(u32::MAX);
+        }
+        for_cell_chunks(
+            cell,
+            params,
+            cell_start,
+            cell_count,
+            #[inline(always)]
+            |k0, end| {
+                for q in 0..N {
+                    // Neither soil nor water: an empty sum (and M_i may be zero).
+                    if target[q] == u32::MAX {
+                        continue;
+                    }
+                    let i = ids[q];
+                    let pi = pis[q];
+                    let w =
+                        volume_weights::<WENDLAND>(view, k0, end, pi.pos, target[q], &sup, norm);
+                    let [sx, sy] = &mut acc[q];
+                    match *self {
+                        DragLoop::Own => {
+                            for l in 0..LANES {
+                                sx[l] += w[l];
+                            }
+                        }
+                        DragLoop::Coefficient => {
+                            let inv_own_j = lanes(&view.inv_own, k0);
+                            for l in 0..LANES {
+                                sx[l] += w[l] * inv_own[q].min(inv_own_j[l]);
+                            }
+                        }
+                        DragLoop::Exchange { dt } => {
+                            let inv_own_j = lanes(&view.inv_own, k0);
+                            let beta_j = lanes(&view.beta, k0);
+                            let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
+                            for l in 0..LANES {
+                                let vol_w = w[l] * inv_own[q].min(inv_own_j[l]);
+                                let f = vol_w / (1.0 + dt * (beta[i] + beta_j[l]));
+                                sx[l] += f * (vx[l] - pi.vel[0]);
+                                sy[l] += f * (vy[l] - pi.vel[1]);
+                            }
+                        }
+                    }
+                }
+            },
+        );
+        let mut out = [[0.0f32; 2]; GROUP];
+        for q in 0..N {
+            out[q] = [lane_sum(acc[q][0]), lane_sum(acc[q][1])];
+        }
+        out
+    }
 }
 
 /// M_i = sum_j V_j W_ij over each soil and water particle's own layer (itself included).
 pub fn own_volume_sum(s: &mut State) {
-    let b = &mut s.buf;
-    if b.control.dt == 0.0 {
+    if s.buf.control.dt == 0.0 {
         return;
     }
-    let (params, src) = (&b.params, &b.particles);
-    let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
-    let sup = Support::of(params);
-    let span = b.dispatch.range();
-    let sums = simd::par_map(span.clone(), |i| {
-        let pi = src[i];
-        partner(pi.phase).map(|_| {
-            let mut own = 0.0f32;
-            for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-                if src[j].phase == pi.phase {
-                    own += volume_weight(pi.pos, &src[j], &sup, params);
-                }
-            });
-            own
-        })
-    });
-    for (out, sum) in b.own_volume[span].iter_mut().zip(sums) {
-        if let Some(sum) = sum {
-            *out = sum;
+    for (i, [own, _]) in lane_results(s, Fields::Drag, DragLoop::Own) {
+        if partner(s.buf.particles[i].phase).is_some() {
+            s.buf.own_volume[i] = own;
         }
     }
 }
@@ -52,64 +160,32 @@ pub fn own_volume_sum(s: &mut State) {
 /// beta_i = C sum_j V_j W_ij / max(M_i, M_j) / rho_i over each soil and water particle's
 /// partners.
 pub fn drag_coefficient(s: &mut State) {
-    let b = &mut s.buf;
-    if b.control.dt == 0.0 {
+    if s.buf.control.dt == 0.0 {
         return;
     }
-    let (params, src, own) = (&b.params, &b.particles, &b.own_volume);
-    let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
-    let sup = Support::of(params);
-    let c = params.materials[SOIL as usize].drag;
-    let span = b.dispatch.range();
-    let rates = simd::par_map(span.clone(), |i| {
-        let pi = src[i];
-        let Some(other) = partner(pi.phase) else {
-            return 0.0;
-        };
-        let mut partners = 0.0f32;
-        for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-            if src[j].phase == other {
-                partners += volume_weight(pi.pos, &src[j], &sup, params) * pair_scale(own, i, j);
-            }
-        });
-        c * partners / pi.rho
-    });
-    b.drag_rate[span].copy_from_slice(&rates);
+    let c = s.buf.params.materials[SOIL as usize].drag;
+    let rates = lane_results(s, Fields::Drag, DragLoop::Coefficient);
+    // Every particle of the range gets a rate: zero unless the lane loop gives one.
+    let b = &mut s.buf;
+    b.drag_rate[b.dispatch.range()].fill(0.0);
+    for (i, [partners, _]) in rates {
+        b.drag_rate[i] = c * partners / b.particles[i].rho;
+    }
 }
 
 /// dv_i = dt C / rho_i sum_j V_j W_ij / max(M_i, M_j) (v_j - v_i) / (1 + dt (beta_i + beta_j)).
 pub fn drag(s: &mut State) {
-    let b = &mut s.buf;
-    let dt = b.control.dt;
+    let dt = s.buf.control.dt;
     if dt == 0.0 {
         return;
     }
-    let (params, src, rate, own) = (&b.params, &b.particles, &b.drag_rate, &b.own_volume);
-    let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
-    let sup = Support::of(params);
-    let c = params.materials[SOIL as usize].drag;
-    let span = b.dispatch.range();
-    let sums = simd::par_map(span.clone(), |i| {
-        let pi = src[i];
-        let mut sum = [0.0f32; 2];
-        let Some(other) = partner(pi.phase) else {
-            return (sum, pi.rho);
-        };
-        for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-            let pj = src[j];
-            if pj.phase != other {
-                return;
-            }
-            let f = volume_weight(pi.pos, &pj, &sup, params) * pair_scale(own, i, j)
-                / (1.0 + dt * (rate[i] + rate[j]));
-            sum[0] += f * (pj.vel[0] - pi.vel[0]);
-            sum[1] += f * (pj.vel[1] - pi.vel[1]);
-        });
-        (sum, pi.rho)
-    });
-    for (dv, (sum, rho)) in b.drag_dv[span].iter_mut().zip(sums) {
-        let scale = dt * c / rho;
-        *dv = [sum[0] * scale, sum[1] * scale];
+    let c = s.buf.params.materials[SOIL as usize].drag;
+    let sums = lane_results(s, Fields::Drag, DragLoop::Exchange { dt });
+    let b = &mut s.buf;
+    b.drag_dv[b.dispatch.range()].fill([0.0; 2]);
+    for (i, sum) in sums {
+        let scale = dt * c / b.particles[i].rho;
+        b.drag_dv[i] = [sum[0] * scale, sum[1] * scale];
     }
 }
 

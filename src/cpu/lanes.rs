@@ -1,5 +1,5 @@
 //! Cell-ordered structure-of-arrays view of the particles, and the lane-wise neighbour loop the
-//! CPU twins of the fluid passes (`momentum`, `continuity`) use.
+//! CPU twins of the fluid passes (`momentum`, `continuity`) and the drag passes use.
 //!
 //! The WGSL loops read each candidate as `particles[sorted[k]]`, one at a time. The twins visit
 //! the same candidates (the same rows, cells and order) but read them from cell-ordered arrays,
@@ -48,6 +48,10 @@ pub struct CellView {
     pub ny: Vec<f32>,
     /// Continuity: 1 for pore water (a drag rate this step, `drag_coefficient`), else 0.
     pub pore: Vec<f32>,
+    /// Drag: each particle's 1 / M, M its own-layer sum (`own_volume_sum`; 1 / max(M_i, M_j)
+    /// is min(1 / M_i, 1 / M_j) to the bit, rounding being monotone), and its drag rate beta.
+    pub inv_own: Vec<f32>,
+    pub beta: Vec<f32>,
     /// Momentum in a scene with air: pressure; a wall's density in air at its pressure (the
     /// density an air particle meets it with), p / rho^2 and rho V at it; the others' own.
     pub p: Vec<f32>,
@@ -65,18 +69,20 @@ pub enum Fields {
     Momentum { air: bool },
     /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and phase.
     Continuity,
+    /// The drag passes: positions, velocities, volume, own-layer sum, drag rate and phase.
+    Drag,
 }
 
 /// The view's fields over one range of slots.
 struct FieldsMut<'a> {
-    f32s: [&'a mut [f32]; 15],
+    f32s: [&'a mut [f32]; 17],
     phase: &'a mut [u32],
 }
 
 impl<'a> FieldsMut<'a> {
     fn split_at(self, mid: usize) -> (FieldsMut<'a>, FieldsMut<'a>) {
-        let mut lo: [&'a mut [f32]; 15] = Default::default();
-        let mut hi: [&'a mut [f32]; 15] = Default::default();
+        let mut lo: [&'a mut [f32]; 17] = Default::default();
+        let mut hi: [&'a mut [f32]; 17] = Default::default();
         for (k, v) in self.f32s.into_iter().enumerate() {
             (lo[k], hi[k]) = v.split_at_mut(mid);
         }
@@ -105,8 +111,9 @@ pub struct Sources<'a> {
     pub particles: &'a [Particle],
     /// Walls' normals (`wall_state`).
     pub rates: &'a [Rate],
-    /// Drag rates: one per particle in scenes with drag, else none.
+    /// Drag rates and own-layer sums: one per particle in scenes with drag, else none.
     pub drag_rate: &'a [f32],
+    pub own_volume: &'a [f32],
 }
 
 /// Writes `particles[sorted[k]]` (and, for momentum, a wall's normal from `rates`) into slot k
@@ -126,6 +133,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         particles,
         rates,
         drag_rate,
+        own_volume,
     } = src;
     let coupled = drag_rate.len() == particles.len();
     let [
@@ -144,6 +152,8 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         rho_air,
         p_over_rho2_air,
         mass_air,
+        inv_own,
+        beta,
     ] = out.f32s;
     for (k, &j) in sorted.iter().enumerate() {
         let p = particles[j as usize];
@@ -186,6 +196,11 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
                     (vx[k], vy[k]) = (0.0, 0.0);
                 }
             }
+            Fields::Drag => {
+                vol[k] = p.mass / p.rho;
+                let of = |v: &[f32]| v.get(j as usize).copied().unwrap_or(0.0);
+                (inv_own[k], beta[k]) = (1.0 / of(own_volume), of(drag_rate));
+            }
         }
     }
 }
@@ -214,6 +229,8 @@ impl CellView {
                 &mut self.rho_air,
                 &mut self.p_over_rho2_air,
                 &mut self.mass_air,
+                &mut self.inv_own,
+                &mut self.beta,
             ] {
                 v.resize(len, 0.0);
             }
@@ -236,6 +253,8 @@ impl CellView {
                 &mut self.rho_air[..n],
                 &mut self.p_over_rho2_air[..n],
                 &mut self.mass_air[..n],
+                &mut self.inv_own[..n],
+                &mut self.beta[..n],
             ],
             phase: &mut self.phase[..n],
         };
@@ -344,8 +363,9 @@ pub fn by_cell<T: Send + Copy>(
 pub struct Inputs<'a> {
     pub params: &'a Params,
     pub particles: &'a [Particle],
-    /// One per particle in scenes with drag, else none.
+    /// Drag rates and own-layer sums: one per particle in scenes with drag, else none.
     pub drag_rate: &'a [f32],
+    pub own_volume: &'a [f32],
     pub view: &'a CellView,
     pub cell_count: &'a [u32],
     pub cell_start: &'a [u32],
@@ -372,25 +392,43 @@ pub fn lane_pass<L: LaneLoop>(
     lane: L,
     write: impl Fn(&mut Rate, L::Out),
 ) {
+    for (i, sums) in lane_results(s, fields, lane) {
+        write(&mut s.buf.rates[i], sums);
+    }
+}
+
+/// Gathers the view's `fields`, runs `lane` over the pass's range and returns each particle's
+/// index and sums, in cell order.
+pub fn lane_results<L: LaneLoop>(s: &mut State, fields: Fields, lane: L) -> Vec<(usize, L::Out)> {
     let State { buf: b, view } = s;
     let src = Sources {
         params: &b.params,
         particles: &b.particles,
         rates: &b.rates,
         drag_rate: &b.drag_rate,
+        own_volume: &b.own_volume,
     };
     view.gather(src, &b.sorted, fields);
     let input = Inputs {
         params: &b.params,
         particles: &b.particles,
         drag_rate: &b.drag_rate,
+        own_volume: &b.own_volume,
         view,
         cell_count: &b.cell_count,
         cell_start: &b.cell_start,
     };
-    let (rates, span) = (&mut b.rates, b.dispatch.range());
-    let write = |i: usize, sums| write(&mut rates[i], sums);
-    run_lanes(&input, &b.particle_cell, &b.sorted, span, lane, write);
+    let mut out = Vec::with_capacity(b.sorted.len());
+    let write = |i: usize, sums| out.push((i, sums));
+    run_lanes(
+        &input,
+        &b.particle_cell,
+        &b.sorted,
+        b.dispatch.range(),
+        lane,
+        write,
+    );
+    out
 }
 
 /// Runs `lane` over the particles of `span`, a cell's particles in groups of up to [`GROUP`],
