@@ -11,19 +11,14 @@ use crate::state::{KERNEL_WENDLAND_C2, MaterialParams, Params, Particle};
 /// instability at h / dx up to 2. `norm` is [`kernel_norm`] of the same kind.
 #[inline]
 pub fn kernel_w(r: f32, h: f32, norm: f32, kind: u32) -> f32 {
-    let s = r / h;
-    if s >= 2.0 {
+    if r / h >= 2.0 {
         return 0.0;
     }
     if kind == KERNEL_WENDLAND_C2 {
-        let t = 1.0 - 0.5 * s;
-        return norm * t * t * t * t * (2.0 * s + 1.0);
+        kernel_w_of::<true>(r, h, norm)
+    } else {
+        kernel_w_of::<false>(r, h, norm)
     }
-    if s < 1.0 {
-        return norm * (1.0 - 1.5 * s * s + 0.75 * s * s * s);
-    }
-    let t = 2.0 - s;
-    norm * 0.25 * t * t * t
 }
 
 /// (dW/dr) / r of [`kernel_w`], so grad W = r_vec * kernel_grad, from r and 1 / r, with
@@ -56,9 +51,8 @@ pub fn kernel_grad_of<const WENDLAND: bool>(r: f32, inv_r: f32, inv_h: f32, norm
     dw * inv_r
 }
 
-/// [`kernel_w`] for a kernel known at compile time (`WENDLAND`: Wendland C2, else the cubic
-/// B-spline), branch-free for lane loops, bit for bit the same inside the support (the caller
-/// masks r >= 2h).
+/// [`kernel_w`] inside the support for a kernel known at compile time (`WENDLAND`: Wendland
+/// C2, else the cubic B-spline), branch-free for lane loops (the caller masks r >= 2h).
 #[inline(always)]
 pub fn kernel_w_of<const WENDLAND: bool>(r: f32, h: f32, norm: f32) -> f32 {
     let s = r / h;
