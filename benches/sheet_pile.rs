@@ -13,11 +13,15 @@
 //! exit gradient and soil speed against the head loss (`sheet_pile_heave.svg`) and pictures of
 //! the end state (`sheet_pile_{speed,pressure,shear_strain_rate}.png`) there.
 //!
-//! `holds`: h / h_T = 0.8, 0.9, 1.0 and 1.1 each from rest (reached in 0.3 s, held to 1.5 s),
-//! printing heave and speed at the end of each.
+//! `holds`: h / h_T = 0.8, 0.9, 1.0 and 1.1 (or those `--heads 1.1,1.4` gives) each from rest
+//! (reached in 0.3 s, held to 1.5 s), printing heave and speed at the end of each.
 //!
-//! `cargo bench --bench sheet_pile -- [ramp|holds] [--dx 0.01] [--backend cpu|gpu] [--svg DIR]`
-//! (dx = 10 mm: the ramp about 8 minutes on 2 CPU cores; dx = 5 mm about 8x that).
+//! The sand's model can be varied: `--law kozeny_carman` (its `conductivity_law`),
+//! `--dilatancy DEG` (its dilatancy angle).
+//!
+//! `cargo bench --bench sheet_pile -- [ramp|holds] [--dx 0.01] [--backend cpu|gpu] [--svg DIR]
+//! [--heads F,F] [--law LAW] [--dilatancy DEG]` (dx = 10 mm: the ramp about 8 minutes on 2 CPU
+//! cores; dx = 5 mm about 8x that).
 
 mod common;
 
@@ -30,7 +34,7 @@ use sph3::observe::{observed, probe};
 use sph3::output::plot::{Scale, Series, svg};
 use sph3::output::render::{render, write_png};
 use sph3::snapshot::Snapshot;
-use sph3::state::{SOIL, WATER};
+use sph3::state::{Particle, SOIL, WATER};
 use sph3::{BackendChoice, Simulation};
 
 const I_CR: f64 = 1.65 / 1.7;
@@ -51,11 +55,24 @@ fn geometry(dx: f64) -> SheetPileBox {
     }
 }
 
+/// The sand's model where it differs from the case's.
+#[derive(Clone, Default)]
+struct Variant {
+    law: Option<String>,
+    dilatancy: Option<f64>,
+}
+
 /// The case at spacing `dx` with the upstream level on `schedule` ([t, h] with h the head loss).
-fn scene(dx: f64, schedule: &[[f64; 2]]) -> Scene {
+fn scene(dx: f64, schedule: &[[f64; 2]], variant: &Variant) -> Scene {
     let g = geometry(dx);
     case("sheet_pile", |v| {
         v["particle_spacing"] = serde_json::json!(dx);
+        if let Some(law) = &variant.law {
+            v["materials"]["sand"]["conductivity_law"] = serde_json::json!(law);
+        }
+        if let Some(psi) = variant.dilatancy {
+            v["materials"]["sand"]["dilatancy_angle"] = serde_json::json!(psi);
+        }
         v["walls"][1]["rectangle"]["min"][0] = serde_json::json!(g.pile[0]);
         v["walls"][1]["rectangle"]["max"][0] = serde_json::json!(g.pile[1]);
         let levels: Vec<[f64; 2]> = (schedule.iter())
@@ -99,6 +116,9 @@ struct Reading {
     soil_speed: f64,
     water_speed: f64,
     p: f64,
+    /// The largest porosity 1 - rho / rho_s of the sand beside the pile downstream (x within D
+    /// of its face, y above the tip's level less D / 2).
+    loosest: f64,
 }
 
 fn read(scene: &Scene, state: &Snapshot, t: f64) -> Reading {
@@ -111,10 +131,24 @@ fn read(scene: &Scene, state: &Snapshot, t: f64) -> Reading {
         soil_speed: probe(scene, ps, Some(SOIL), Quantity::Speed, TENSIOMETER),
         water_speed: probe(scene, ps, Some(WATER), Quantity::Speed, TENSIOMETER),
         p: probe(scene, ps, Some(WATER), Quantity::Pressure, TENSIOMETER),
+        loosest: loosest(scene, ps),
     }
 }
 
-fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>) {
+fn loosest(scene: &Scene, ps: &[Particle]) -> f64 {
+    let seepage = scene.materials[SOIL as usize]
+        .as_ref()
+        .and_then(|m| m.soil?.seepage);
+    let rho_s = seepage.expect("a saturated sand").grain_density;
+    let face = geometry(scene.dx).pile[1];
+    let beside = |p: &&Particle| {
+        let [x, y] = [p.pos[0] as f64, p.pos[1] as f64];
+        p.phase == SOIL && (face..face + 0.1).contains(&x) && y > TIP - 0.05
+    };
+    (ps.iter().filter(beside)).fold(0.0, |n, p| n.max(1.0 - p.rho as f64 / rho_s))
+}
+
+fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>, variant: &Variant) {
     let laplace = Seepage::solve(geometry(dx), 0.0025);
     let h_t = laplace.critical_head_loss(I_CR);
     let steps = [
@@ -128,7 +162,7 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>) {
         (1.1, 0.5),
     ];
     let (points, ends) = schedule(h_t, &steps, 0.1);
-    let scene = scene(dx, &points);
+    let scene = scene(dx, &points, variant);
     println!(
         "sheet pile, dx = {dx} m ({} moving particles), {backend:?}: Terzaghi's prism on this box \
          (pile {:.0} mm thick) h_T = {h_t:.4} m = {:.3} i_cr D; Laplace exit gradient at the \
@@ -142,7 +176,9 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>) {
     let (start, mut series, mut piping) = (Instant::now(), Vec::new(), None::<Reading>);
     let end = points.last().unwrap()[0];
     let mut next_end = 0;
-    println!("h/h_T  t (s)  heave (dx)  exit i/i_cr  v_soil (m/s)  v_water (m/s)  p (Pa)");
+    println!(
+        "h/h_T  t (s)  heave (dx)  exit i/i_cr  v_soil (m/s)  v_water (m/s)  p (Pa)  largest n"
+    );
     let mut k = 1;
     loop {
         let t = (0.01 * k as f64).min(end);
@@ -169,13 +205,14 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>) {
         }
         if next_end < ends.len() && t >= ends[next_end].0 - 1e-9 {
             println!(
-                "{:5.2}  {t:5.2}  {:10.3}  {:11.3}  {:12.2e}  {:13.2e}  {:6.0}",
+                "{:5.2}  {t:5.2}  {:10.3}  {:11.3}  {:12.2e}  {:13.2e}  {:6.0}  {:9.4}",
                 ends[next_end].1,
                 r.heave / dx,
                 r.exit / I_CR,
                 r.soil_speed,
                 r.water_speed,
-                r.p
+                r.p,
+                r.loosest
             );
             if next_end == 0 {
                 let ps = &state.particles;
@@ -256,13 +293,13 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>) {
     }
 }
 
-fn holds(dx: f64, backend: BackendChoice) {
+fn holds(dx: f64, backend: BackendChoice, heads: &[f64], variant: &Variant) {
     let h_t = Seepage::solve(geometry(dx), 0.0025).critical_head_loss(I_CR);
     println!("sheet pile, dx = {dx} m, {backend:?}: held heads from rest, h_T = {h_t:.4} m");
-    println!("h/h_T  heave (dx)  v_soil (m/s)  v_water (m/s)  p (Pa)  wall (s)");
-    for f in [0.8, 0.9, 1.0, 1.1] {
+    println!("h/h_T  heave (dx)  v_soil (m/s)  v_water (m/s)  p (Pa)  largest n  wall (s)");
+    for &f in heads {
         let points = [[0.0, 0.0], [0.3, f * h_t], [1.5, f * h_t]];
-        let scene = scene(dx, &points);
+        let scene = scene(dx, &points, variant);
         let start = Instant::now();
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
         match sim.advance_to(1.5) {
@@ -270,11 +307,12 @@ fn holds(dx: f64, backend: BackendChoice) {
                 let state = sim.snapshot().unwrap();
                 let r = read(&scene, &state, 1.5);
                 println!(
-                    "{f:5.2}  {:10.3}  {:12.2e}  {:13.2e}  {:6.0}  {:8.0}",
+                    "{f:5.2}  {:10.3}  {:12.2e}  {:13.2e}  {:6.0}  {:9.4}  {:8.0}",
                     r.heave / dx,
                     r.soil_speed,
                     r.water_speed,
                     r.p,
+                    r.loosest,
                     start.elapsed().as_secs_f64()
                 );
             }
@@ -292,9 +330,16 @@ fn main() {
         Some("gpu") => BackendChoice::Gpu,
         _ => BackendChoice::Cpu,
     };
+    let variant = Variant {
+        law: value("--law"),
+        dilatancy: value("--dilatancy").map(|v| v.parse().expect("--dilatancy")),
+    };
+    let heads: Vec<f64> = value("--heads").map_or(vec![0.8, 0.9, 1.0, 1.1], |v| {
+        v.split(',').map(|f| f.parse().expect("--heads")).collect()
+    });
     if args.iter().any(|a| a == "holds") {
-        holds(dx, backend);
+        holds(dx, backend, &heads, &variant);
     } else {
-        ramp(dx, backend, value("--svg").as_deref());
+        ramp(dx, backend, value("--svg").as_deref(), &variant);
     }
 }

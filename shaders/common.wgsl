@@ -74,6 +74,10 @@ struct MaterialParams {
     viscosity: f32,
     drag: f32,
     buoyancy: f32,
+    kozeny_solid: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 }
 
 // Soil stress state (tension positive, Pa); on walls the stress and no-slip velocity

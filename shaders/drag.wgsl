@@ -2,8 +2,9 @@
 // rho_w per unit volume of the mixture and moves, inside the soil, at the superficial velocity
 // u = q + v_s (its continuity is then the mixture's volume balance), so the drag per unit volume
 // is the seepage force j = gamma_w (u - v_s) / k = gamma_w q / k. A soil particle i and a water
-// particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C V_i V_j W_ij / max(M_i, M_j),
-// C = rho_w |g| / k, M the particle's own-layer sum of V W (`own_volume`): 1 inside a layer,
+// particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C R_i R_j V_i V_j W_ij /
+// max(M_i, M_j), C = rho_w |g| / k0, R = k0 / k(n) a soil particle's resistivity (1 for water
+// and a constant k), M the particle's own-layer sum of V W (`own_volume`): 1 inside a layer,
 // less where both layers' supports are cut by a wall, which would otherwise weaken the drag
 // there (by 40 % next to a wall, which let the water seep along walls 28 % faster); the larger
 // of the two keeps it at the surface of one layer inside the other (the soil's surface under
@@ -31,6 +32,25 @@ const NO_PARTNER: u32 = 0xffffffffu;
 // The partner phase of a drag pair: water for soil, soil for water, none otherwise.
 fn partner(phase: u32) -> u32 {
     return select(select(NO_PARTNER, SOIL, phase == WATER), WATER, phase == SOIL);
+}
+
+// The solid fractions between which Kozeny-Carman is followed: a skeleton looser or denser
+// than these keeps its conductivity there (k0 times 1700 and 1 / 1460 for Toyoura sand).
+const SOLID_MIN: f32 = 0.05;
+const SOLID_MAX: f32 = 0.95;
+
+// k0 / k(n) of a soil particle, its conductivity's reciprocal relative to the material's (1 for
+// a constant conductivity and for water): (s / s0)^2 (n0 / n)^3 by Kozeny-Carman, s = s0 rho /
+// rho0 its solid fraction, n = 1 - s its porosity. A pair's drag is C times both members'.
+fn resistivity(p: Particle) -> f32 {
+    let s0 = params.materials[SOIL].kozeny_solid;
+    if (p.phase != SOIL || s0 == 0.0) {
+        return 1.0;
+    }
+    let s = clamp(s0 * p.rho / params.materials[SOIL].rho0, SOLID_MIN, SOLID_MAX);
+    let r = s / s0;
+    let q = (1.0 - s0) / (1.0 - s);
+    return r * r * q * q * q;
 }
 
 // 1 / max(M_i, M_j): the pair's share of the drag, corrected where walls cut both layers.
@@ -78,6 +98,7 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
     }
     let sup = support();
     var partners = 0.0;
+    let res_i = resistivity(pi);
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
@@ -85,7 +106,7 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
             let j = sorted[k];
             let pj = particles[j];
             if (pj.phase == other) {
-                partners += volume_weight(pi.pos, pj, sup) * pair_scale(i, j);
+                partners += volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * (res_i * resistivity(pj));
             }
         }
     }
@@ -104,6 +125,7 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let other = partner(pi.phase);
     let sup = support();
     let beta_i = drag_rate[i];
+    let res_i = resistivity(pi);
     var sum = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
@@ -114,7 +136,7 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             if (pj.phase != other) {
                 continue;
             }
-            let vol_w = volume_weight(pi.pos, pj, sup) * pair_scale(i, j);
+            let vol_w = volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * (res_i * resistivity(pj));
             sum += vol_w / (1.0 + dt * (beta_i + drag_rate[j])) * (pj.vel - pi.vel);
         }
     }

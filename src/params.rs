@@ -1,7 +1,7 @@
 //! Derives the uniform [`Params`] block (grid, kernel, materials) from a [`Scene`].
 
 use crate::buffers::Sizes;
-use crate::case::Scene;
+use crate::case::{ConductivityLaw, Scene};
 use crate::kernel::{CELL_REACH, kernel_norm, kernel_w, lattice_sum};
 use crate::state::{Head, MaterialParams, Params, WATER, WORKGROUP};
 
@@ -45,6 +45,9 @@ pub fn params_for(scene: &Scene) -> Params {
                 let g = scene.gravity[0].hypot(scene.gravity[1]);
                 mp.drag = seepage.drag(water.rho0, g) as f32;
                 mp.buoyancy = seepage.buoyancy(water.rho0) as f32;
+                if seepage.law == ConductivityLaw::KozenyCarman {
+                    mp.kozeny_solid = (1.0 - seepage.porosity) as f32;
+                }
             }
             mp.bulk = s.bulk as f32;
             mp.shear = s.shear as f32;

@@ -114,7 +114,7 @@ pub struct Head {
     pub _pad: f32,
 }
 
-/// Constants of one material slot. 64 bytes.
+/// Constants of one material slot. 80 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialParams {
@@ -151,6 +151,10 @@ pub struct MaterialParams {
     pub drag: f32,
     /// Saturated soil: rho_w / rho_s, its buoyancy per unit gravity where water covers it.
     pub buoyancy: f32,
+    /// Saturated soil with Kozeny-Carman conductivity: its reference solid fraction 1 - n0
+    /// (`rho0 / rho_s`); 0 for a constant conductivity.
+    pub kozeny_solid: f32,
+    pub _pad: [f32; 3],
 }
 
 /// Stress state of a soil particle (and, on walls, the stress and velocity extrapolated from

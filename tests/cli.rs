@@ -229,6 +229,27 @@ fn bad_saturated_soil_parameters_are_named_with_their_values() {
         v["materials"]["water"]["porosity"] = serde_json::json!(0.4)
     });
     assert_mentions(&msg, &["materials.water.porosity", "soil only"]);
+    let msg = sand("conductivity_law", serde_json::json!("ergun"));
+    assert_mentions(
+        &msg,
+        &[
+            "materials.sand",
+            "conductivity_law",
+            "ergun",
+            "kozeny_carman",
+        ],
+    );
+    let msg = error_in("soil_at_rest", |v| {
+        v["materials"]["sand"]["conductivity_law"] = serde_json::json!("kozeny_carman")
+    });
+    assert_mentions(
+        &msg,
+        &[
+            "materials.sand.conductivity_law",
+            "saturated soil",
+            "porosity",
+        ],
+    );
     let msg = error_in("soil_at_rest", |v| {
         v["materials"]["sand"]
             .as_object_mut()

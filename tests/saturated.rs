@@ -4,7 +4,7 @@ mod common;
 use sph3::observe::observed;
 
 use sph3::buffers::Buf;
-use sph3::case::Quantity;
+use sph3::case::{ConductivityLaw, Quantity};
 use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
 use sph3::kernel::{kernel_norm, kernel_w};
@@ -105,10 +105,49 @@ fn drag_relaxes_a_uniform_mixture_by_backward_euler_and_conserves_momentum() {
     let scene = mixture([v0, 0.0]);
     let c = RHO_W * G / K;
     let rho_dry = (1.0 - N) * RHO_S;
-    let (beta_s, beta_w) = (c / rho_dry, c / RHO_W);
+    assert_backward_euler(&scene, v0, c / rho_dry, c / RHO_W);
+}
+
+/// A skeleton looser or denser than its material's porosity n0 (its particles' density (1 - n)
+/// rho_s, their volume kept): with `conductivity_law` Kozeny-Carman the drag follows
+/// k(n) = k0 n^3 / (1 - n)^2 / (n0^3 / (1 - n0)^2) of each particle's current density (at
+/// n = 0.45, k = 1.49 k0; at 0.38, 0.72 k0), with a constant law it stays at C = rho_w g / k0;
+/// the drag rates and one implicit step as in the uniform mixture above.
+#[test]
+fn kozeny_carman_drag_follows_the_skeletons_porosity() {
+    let v0 = 0.01;
+    for (law, n) in [
+        (ConductivityLaw::KozenyCarman, 0.45),
+        (ConductivityLaw::KozenyCarman, 0.38),
+        (ConductivityLaw::Constant, 0.45),
+    ] {
+        let mut scene = mixture([v0, 0.0]);
+        let seepage = {
+            let m = scene.materials[SOIL as usize].as_mut().unwrap();
+            let s = m.soil.as_mut().unwrap().seepage.as_mut().unwrap();
+            s.law = law;
+            *s
+        };
+        let rho = ((1.0 - n) * RHO_S) as f32;
+        for p in scene.particles.iter_mut().filter(|p| p.phase == SOIL) {
+            p.mass *= rho / p.rho;
+            p.rho = rho;
+        }
+        let k = seepage.conductivity_at(n);
+        eprintln!("{law:?}, n = {n}: k = {:.4} k0", k / K);
+        let c = RHO_W * G / k;
+        assert_backward_euler(&scene, v0, c / rho as f64, c / RHO_W);
+    }
+}
+
+/// One drag step from a uniform mixture, the water at `v0` (x) and the skeleton at rest, at a
+/// step 40x the explicit limit and at one well inside it, on both backends: each interior
+/// particle's drag rate within 1 % of `beta_s` (soil) or `beta_w` (water), its velocity within
+/// 1e-3 v0 of backward Euler's, the momentum kept within 1e-6 of the total.
+fn assert_backward_euler(scene: &Scene, v0: f64, beta_s: f64, beta_w: f64) {
     for dt in [1e-3f32, 1e-5] {
         let ratio = 1.0 / (1.0 + dt as f64 * (beta_s + beta_w));
-        for (backend, after, rates) in drag_step(&scene, dt) {
+        for (backend, after, rates) in drag_step(scene, dt) {
             let scale: f64 = (scene.particles.iter()).map(|p| p.mass as f64 * v0).sum();
             let (before, now) = (momentum(&scene.particles), momentum(&after));
             let lost = ((now[0] - before[0]).abs() + (now[1] - before[1]).abs()) / scale;

@@ -11,5 +11,5 @@ pub mod schema;
 mod validate;
 
 pub use load::{SetUp, load_scene, load_scene_with, parse_scene, parse_scene_with};
-pub use scene::{Material, Observer, Quantity, RunControls, Scene, SoilModel};
-pub use schema::{InitialStress, KernelKind, Leaving, MaterialKind, Rect, Slip};
+pub use scene::{Material, Observer, Quantity, RunControls, Scene, Seepage, SoilModel};
+pub use schema::{ConductivityLaw, InitialStress, KernelKind, Leaving, MaterialKind, Rect, Slip};

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use super::geometry::Region;
-use super::schema::{InitialStress, KernelKind, MaterialKind, Rect};
+use super::schema::{ConductivityLaw, InitialStress, KernelKind, MaterialKind, Rect};
 use crate::records::RecordSet;
 use crate::state::{
     AIR, MATERIAL_SLOTS, OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, Particle, SOIL, WATER,
@@ -56,6 +56,8 @@ pub struct Seepage {
     pub conductivity: f64,
     /// Grain density rho_s, kg/m^3; the skeleton's density is (1 - n) rho_s.
     pub grain_density: f64,
+    /// How k follows the skeleton's porosity.
+    pub law: ConductivityLaw,
 }
 
 impl Seepage {
@@ -65,6 +67,17 @@ impl Seepage {
     /// pore velocity).
     pub fn drag(&self, rho_w: f64, g: f64) -> f64 {
         rho_w * g / self.conductivity
+    }
+
+    /// The conductivity at porosity `n` (the given k at the given porosity).
+    pub fn conductivity_at(&self, n: f64) -> f64 {
+        match self.law {
+            ConductivityLaw::Constant => self.conductivity,
+            ConductivityLaw::KozenyCarman => {
+                let carman = |n: f64| n.powi(3) / (1.0 - n).powi(2);
+                self.conductivity * carman(n) / carman(self.porosity)
+            }
+        }
     }
 
     /// rho_w / rho_s: the share of its weight a submerged skeleton loses to buoyancy.
@@ -379,7 +392,7 @@ impl Scene {
         self.viscous_dt_limit().min(capillary)
     }
 
-    /// Whether the scene's water-air interface carries surface tension.
+    /// Whether its water-air interface carries surface tension.
     pub fn has_surface_tension(&self) -> bool {
         self.surface_tension > 0.0 && self.has(WATER) && self.has(AIR)
     }

@@ -148,6 +148,20 @@ pub struct MaterialSpec {
     pub hydraulic_conductivity: Option<f64>,
     /// Saturated soil: density of the grains rho_s, kg/m^3.
     pub grain_density: Option<f64>,
+    /// Saturated soil: how the conductivity follows the skeleton's porosity (default constant).
+    pub conductivity_law: Option<ConductivityLaw>,
+}
+
+/// How a saturated soil's hydraulic conductivity follows the porosity of its skeleton.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConductivityLaw {
+    /// k as given, whatever the porosity.
+    #[default]
+    Constant,
+    /// Kozeny-Carman: k = k0 n^3 / (1 - n)^2 / (n0^3 / (1 - n0)^2), n = 1 - rho / rho_s from
+    /// each soil particle's current density rho, k0 the given conductivity at the given n0.
+    KozenyCarman,
 }
 
 /// Initial stress of a soil body.

@@ -153,6 +153,7 @@ fn no_soil_fields(field: &str, spec: &MaterialSpec) -> Check<()> {
             spec.hydraulic_conductivity.is_some(),
         ),
         ("grain_density", spec.grain_density.is_some()),
+        ("conductivity_law", spec.conductivity_law.is_some()),
     ];
     match given.iter().find(|g| g.1) {
         Some((name, _)) => fail(
@@ -172,6 +173,13 @@ fn seepage(field: &str, spec: &MaterialSpec) -> Check<Option<Seepage>> {
         ("grain_density", spec.grain_density),
     ];
     if given.iter().all(|g| g.1.is_none()) {
+        if spec.conductivity_law.is_some() {
+            return fail(
+                format!("{field}.conductivity_law"),
+                "applies to a saturated soil only: give porosity, hydraulic_conductivity and \
+                 grain_density",
+            );
+        }
         return Ok(None);
     }
     if let Some((name, _)) = given.iter().find(|g| g.1.is_none()) {
@@ -197,6 +205,7 @@ fn seepage(field: &str, spec: &MaterialSpec) -> Check<Option<Seepage>> {
         porosity: n,
         conductivity: k,
         grain_density: positive(&format!("{field}.grain_density"), rho_s)?,
+        law: spec.conductivity_law.unwrap_or_default(),
     }))
 }
 

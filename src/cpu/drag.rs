@@ -9,7 +9,7 @@ use super::lanes::{
     lane_sum, lanes,
 };
 use crate::kernel::{Support, dot, kernel_w_of};
-use crate::state::{Particle, SOIL, WATER};
+use crate::state::{MaterialParams, Particle, SOIL, WATER};
 
 /// The partner phase of a drag pair: water for soil, soil for water.
 fn partner(phase: u32) -> Option<u32> {
@@ -18,6 +18,26 @@ fn partner(phase: u32) -> Option<u32> {
         WATER => Some(SOIL),
         _ => None,
     }
+}
+
+/// The solid fractions between which Kozeny-Carman is followed: a skeleton looser or denser
+/// than these keeps its conductivity there (k0 times 1700 and 1 / 1460 for Toyoura sand).
+const SOLID_MIN: f32 = 0.05;
+const SOLID_MAX: f32 = 0.95;
+
+/// k0 / k(n) of a soil particle, its conductivity's reciprocal relative to the material's (1
+/// for a constant conductivity and for water): (s / s0)^2 (n0 / n)^3 by Kozeny-Carman, s = s0
+/// rho / rho0 its solid fraction, n = 1 - s its porosity. A pair's drag is C times both
+/// members'.
+pub fn resistivity(p: &Particle, soil: &MaterialParams) -> f32 {
+    let s0 = soil.kozeny_solid;
+    if p.phase != SOIL || s0 == 0.0 {
+        return 1.0;
+    }
+    let s = (s0 * p.rho / soil.rho0).clamp(SOLID_MIN, SOLID_MAX);
+    let r = s / s0;
+    let q = (1.0 - s0) / (1.0 - s);
+    r * r * q * q * q
 }
 
 /// V_j W_ij of the lanes of the chunk at `k0` (a row ending at `end`) for a particle at `pos`,
@@ -47,15 +67,25 @@ fn volume_weights<const WENDLAND: bool>(
     out
 }
 
+/// R_i R_j of the lanes of the chunk at `k0` for a particle of resistivity `res_i`; without
+/// `kozeny` (a constant conductivity) every R is 1 and so is the product, left unread.
+#[inline(always)]
+fn pair_resistivity(view: &CellView, k0: usize, res_i: f32, kozeny: bool) -> Lanes {
+    if !kozeny {
+        return [1.0; LANES];
+    }
+    lanes(&view.resistivity, k0).map(|r| res_i * r)
+}
+
 /// The drag passes' lane loops: one per pass, over the first `N` of a cell's group.
 #[derive(Clone, Copy)]
 enum DragLoop {
     /// M_i over i's own layer.
     Own,
-    /// beta_i, from each particle's M.
-    Coefficient,
-    /// dv_i, from each particle's M and beta, at step `dt`.
-    Exchange { dt: f32 },
+    /// beta_i, from each particle's M (and resistivity, with `kozeny`).
+    Coefficient { kozeny: bool },
+    /// dv_i, from each particle's M and beta (and resistivity, with `kozeny`), at step `dt`.
+    Exchange { dt: f32, kozeny: bool },
 }
 
 impl LaneLoop for DragLoop {
@@ -84,8 +114,11 @@ impl LaneLoop for DragLoop {
         // The layer each sum runs over: i's own, or its partner's (none: an empty sum).
         let mut target = [u32::MAX; N];
         let mut inv_own = [0.0f32; N];
+        let mut res = [0.0f32; N];
+        let soil = &params.materials[SOIL as usize];
         for q in 0..N {
             pis[q] = particles[ids[q]];
+            res[q] = resistivity(&pis[q], soil);
             inv_own[q] = 1.0 / own.get(ids[q]).copied().unwrap_or(0.0);
             target[q] = match self {
                 DragLoop::Own => partner(pis[q].phase).map(|_| pis[q].phase),
@@ -116,18 +149,20 @@ impl LaneLoop for DragLoop {
                                 sx[l] += w[l];
                             }
                         }
-                        DragLoop::Coefficient => {
+                        DragLoop::Coefficient { kozeny } => {
                             let inv_own_j = lanes(&view.inv_own, k0);
+                            let res_j = pair_resistivity(view, k0, res[q], kozeny);
                             for l in 0..LANES {
-                                sx[l] += w[l] * inv_own[q].min(inv_own_j[l]);
+                                sx[l] += w[l] * inv_own[q].min(inv_own_j[l]) * res_j[l];
                             }
                         }
-                        DragLoop::Exchange { dt } => {
+                        DragLoop::Exchange { dt, kozeny } => {
                             let inv_own_j = lanes(&view.inv_own, k0);
                             let beta_j = lanes(&view.beta, k0);
+                            let res_j = pair_resistivity(view, k0, res[q], kozeny);
                             let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
                             for l in 0..LANES {
-                                let vol_w = w[l] * inv_own[q].min(inv_own_j[l]);
+                                let vol_w = w[l] * inv_own[q].min(inv_own_j[l]) * res_j[l];
                                 let f = vol_w / (1.0 + dt * (beta[i] + beta_j[l]));
                                 sx[l] += f * (vx[l] - pi.vel[0]);
                                 sy[l] += f * (vy[l] - pi.vel[1]);
@@ -157,14 +192,15 @@ pub fn own_volume_sum(s: &mut State) {
     }
 }
 
-/// beta_i = C sum_j V_j W_ij / max(M_i, M_j) / rho_i over each soil and water particle's
+/// beta_i = C R_i sum_j R_j V_j W_ij / max(M_i, M_j) / rho_i (R the `resistivity`) over each soil and water particle's
 /// partners.
 pub fn drag_coefficient(s: &mut State) {
     if s.buf.control.dt == 0.0 {
         return;
     }
     let c = s.buf.params.materials[SOIL as usize].drag;
-    let rates = lane_results(s, Fields::Drag, DragLoop::Coefficient);
+    let kozeny = s.buf.params.materials[SOIL as usize].kozeny_solid > 0.0;
+    let rates = lane_results(s, Fields::Drag, DragLoop::Coefficient { kozeny });
     // Every particle of the range gets a rate: zero unless the lane loop gives one.
     let b = &mut s.buf;
     b.drag_rate[b.dispatch.range()].fill(0.0);
@@ -173,14 +209,16 @@ pub fn drag_coefficient(s: &mut State) {
     }
 }
 
-/// dv_i = dt C / rho_i sum_j V_j W_ij / max(M_i, M_j) (v_j - v_i) / (1 + dt (beta_i + beta_j)).
+/// dv_i = dt C / rho_i sum_j R_i R_j V_j W_ij / max(M_i, M_j) (v_j - v_i) / (1 + dt (beta_i +
+/// beta_j)).
 pub fn drag(s: &mut State) {
     let dt = s.buf.control.dt;
     if dt == 0.0 {
         return;
     }
     let c = s.buf.params.materials[SOIL as usize].drag;
-    let sums = lane_results(s, Fields::Drag, DragLoop::Exchange { dt });
+    let kozeny = s.buf.params.materials[SOIL as usize].kozeny_solid > 0.0;
+    let sums = lane_results(s, Fields::Drag, DragLoop::Exchange { dt, kozeny });
     let b = &mut s.buf;
     b.drag_dv[b.dispatch.range()].fill([0.0; 2]);
     for (i, sum) in sums {

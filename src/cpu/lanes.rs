@@ -19,7 +19,7 @@ use crate::kernel::for_neighbour_rows;
 use std::ops::Range;
 
 use crate::kernel::eos_density;
-use crate::state::{AIR, KERNEL_WENDLAND_C2, Params, Particle, Rate, is_moving, is_wall};
+use crate::state::{AIR, KERNEL_WENDLAND_C2, Params, Particle, Rate, SOIL, is_moving, is_wall};
 
 /// Width of a lane chunk.
 pub const LANES: usize = 8;
@@ -52,6 +52,8 @@ pub struct CellView {
     /// is min(1 / M_i, 1 / M_j) to the bit, rounding being monotone), and its drag rate beta.
     pub inv_own: Vec<f32>,
     pub beta: Vec<f32>,
+    /// Drag: a soil particle's k0 / k(n) (`drag::resistivity`), 1 for the others.
+    pub resistivity: Vec<f32>,
     /// Momentum in a scene with air: pressure; a wall's density in air at its pressure (the
     /// density an air particle meets it with), p / rho^2 and rho V at it; the others' own.
     pub p: Vec<f32>,
@@ -69,20 +71,21 @@ pub enum Fields {
     Momentum { air: bool },
     /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and phase.
     Continuity,
-    /// The drag passes: positions, velocities, volume, own-layer sum, drag rate and phase.
+    /// The drag passes: positions, velocities, volume, own-layer sum, drag rate, resistivity and
+    /// phase.
     Drag,
 }
 
 /// The view's fields over one range of slots.
 struct FieldsMut<'a> {
-    f32s: [&'a mut [f32]; 17],
+    f32s: [&'a mut [f32]; 18],
     phase: &'a mut [u32],
 }
 
 impl<'a> FieldsMut<'a> {
     fn split_at(self, mid: usize) -> (FieldsMut<'a>, FieldsMut<'a>) {
-        let mut lo: [&'a mut [f32]; 17] = Default::default();
-        let mut hi: [&'a mut [f32]; 17] = Default::default();
+        let mut lo: [&'a mut [f32]; 18] = Default::default();
+        let mut hi: [&'a mut [f32]; 18] = Default::default();
         for (k, v) in self.f32s.into_iter().enumerate() {
             (lo[k], hi[k]) = v.split_at_mut(mid);
         }
@@ -154,6 +157,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         mass_air,
         inv_own,
         beta,
+        resistivity,
     ] = out.f32s;
     for (k, &j) in sorted.iter().enumerate() {
         let p = particles[j as usize];
@@ -200,6 +204,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
                 vol[k] = p.mass / p.rho;
                 let of = |v: &[f32]| v.get(j as usize).copied().unwrap_or(0.0);
                 (inv_own[k], beta[k]) = (1.0 / of(own_volume), of(drag_rate));
+                resistivity[k] = super::drag::resistivity(&p, &params.materials[SOIL as usize]);
             }
         }
     }
@@ -231,6 +236,7 @@ impl CellView {
                 &mut self.mass_air,
                 &mut self.inv_own,
                 &mut self.beta,
+                &mut self.resistivity,
             ] {
                 v.resize(len, 0.0);
             }
@@ -255,6 +261,7 @@ impl CellView {
                 &mut self.mass_air[..n],
                 &mut self.inv_own[..n],
                 &mut self.beta[..n],
+                &mut self.resistivity[..n],
             ],
             phase: &mut self.phase[..n],
         };
