@@ -111,7 +111,7 @@ fn drag_relaxes_a_uniform_mixture_by_backward_euler_and_conserves_momentum() {
 /// A skeleton looser or denser than its material's porosity n0 (its particles' density (1 - n)
 /// rho_s, their volume kept): with `conductivity_law` Kozeny-Carman the drag follows
 /// k(n) = k0 n^3 / (1 - n)^2 / (n0^3 / (1 - n0)^2) of each particle's current density (at
-/// n = 0.45, k = 1.49 k0; at 0.38, 0.72 k0), with a constant law it stays at C = rho_w g / k0;
+/// n = 0.45, k = 1.49 k0; at 0.38, 0.71 k0), with a constant law it stays at C = rho_w g / k0;
 /// the drag rates and one implicit step as in the uniform mixture above.
 #[test]
 fn kozeny_carman_drag_follows_the_skeletons_porosity() {

@@ -192,8 +192,8 @@ pub fn own_volume_sum(s: &mut State) {
     }
 }
 
-/// beta_i = C R_i sum_j R_j V_j W_ij / max(M_i, M_j) / rho_i (R the `resistivity`) over each soil and water particle's
-/// partners.
+/// beta_i = C R_i sum_j R_j V_j W_ij / max(M_i, M_j) / rho_i (R the `resistivity`) over each
+/// soil and water particle's partners.
 pub fn drag_coefficient(s: &mut State) {
     if s.buf.control.dt == 0.0 {
         return;
