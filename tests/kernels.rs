@@ -441,7 +441,9 @@ fn kick_and_drift_match() {
 }
 
 /// A mixed scene for the soil kernels: the granular-collapse column (with some cohesion, so
-/// elastic, cone and apex returns all occur) beside a water pool, jittered, with random
+/// elastic, cone and apex returns all occur; saturated at its lower left corner, with a
+/// Kozeny-Carman conductivity, which the density's jitter varies by about 5 %) beside a water
+/// pool, jittered, with random
 /// velocities and random stresses (some tensile) and artificial stresses, hashed, walls updated.
 fn soil_state() -> (sph3::Scene, CpuBackend) {
     let scene = common::case_with("granular_collapse", |v| {
@@ -455,6 +457,10 @@ fn soil_state() -> (sph3::Scene, CpuBackend) {
         rods.insert("porosity".into(), serde_json::json!(0.4));
         rods.insert("hydraulic_conductivity".into(), serde_json::json!(2e-4));
         rods.insert("grain_density".into(), serde_json::json!(2650.0 / 0.6));
+        rods.insert(
+            "conductivity_law".into(),
+            serde_json::json!("kozeny_carman"),
+        );
         v["materials"]["water"] = serde_json::json!({ "kind": "water", "density": 1000.0 });
         for rectangle in [[[0.3, 0.0], [0.4, 0.05]], [[0.0, 0.0], [0.08, 0.04]]] {
             v["bodies"].as_array_mut().unwrap().push(serde_json::json!({
