@@ -106,7 +106,8 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
             let j = sorted[k];
             let pj = particles[j];
             if (pj.phase == other) {
-                partners += volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * (res_i * resistivity(pj));
+                let res = res_i * resistivity(pj);
+                partners += volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * res;
             }
         }
     }
@@ -136,7 +137,8 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             if (pj.phase != other) {
                 continue;
             }
-            let vol_w = volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * (res_i * resistivity(pj));
+            let res = res_i * resistivity(pj);
+            let vol_w = volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * res;
             sum += vol_w / (1.0 + dt * (beta_i + drag_rate[j])) * (pj.vel - pi.vel);
         }
     }

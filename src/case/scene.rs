@@ -392,7 +392,7 @@ impl Scene {
         self.viscous_dt_limit().min(capillary)
     }
 
-    /// Whether its water-air interface carries surface tension.
+    /// Whether the scene's water-air interface carries surface tension.
     pub fn has_surface_tension(&self) -> bool {
         self.surface_tension > 0.0 && self.has(WATER) && self.has(AIR)
     }
