@@ -75,7 +75,7 @@ struct MaterialParams {
     drag: f32,
     buoyancy: f32,
     kozeny_solid: f32,
-    _pad0: f32,
+    shifting: f32,
     _pad1: f32,
     _pad2: f32,
 }

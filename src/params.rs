@@ -35,6 +35,8 @@ pub fn params_for(scene: &Scene) -> Params {
             delta: m.delta as f32,
             damping: m.damping as f32,
             viscosity: m.viscosity as f32,
+            shifting: m.shifting as f32,
+            inv_w_dx: 1.0 / w_dx,
             ..placeholder
         };
         if let Some(s) = &m.soil {
@@ -55,7 +57,6 @@ pub fn params_for(scene: &Scene) -> Params {
             mp.alpha_psi = s.alpha_psi() as f32;
             mp.k_c = s.k_c() as f32;
             mp.art_stress = s.artificial_stress as f32;
-            mp.inv_w_dx = 1.0 / w_dx;
         }
         materials[slot] = mp;
     }

@@ -79,6 +79,9 @@ fn heads(s: &Scene) -> bool {
 fn capillary(s: &Scene) -> bool {
     s.has_surface_tension()
 }
+fn shifting(s: &Scene) -> bool {
+    s.shifting()
+}
 fn walls_and_fluid(s: &Scene) -> bool {
     s.wall_count > 0 && fluid(s)
 }
@@ -287,6 +290,16 @@ pub static STEP: &[PassDef] = &[
         ],
         twin: cpu::density::continuity,
         when: always,
+    },
+    PassDef {
+        name: "shift",
+        shader: "shift",
+        over: Over::Fluid,
+        binds: &[
+            Params, Control, Particles, CellCount, CellStart, Sorted, Carry,
+        ],
+        twin: cpu::shift::shift,
+        when: shifting,
     },
     PassDef {
         name: "drift",

@@ -140,7 +140,8 @@ pub struct MaterialParams {
     pub alpha_psi: f32,
     /// Soil: artificial stress coefficient epsilon (Gray et al. 2001; 0 disables it).
     pub art_stress: f32,
-    /// Soil: 1 / W(dx), the artificial stress's reference kernel value.
+    /// 1 / W(dx), the reference kernel value of a soil's artificial stress and of a fluid's
+    /// shifting (its anti-clumping term).
     pub inv_w_dx: f32,
     /// Mass-proportional damping rate (1/s): acceleration -damping v (0 for none).
     pub damping: f32,
@@ -154,7 +155,9 @@ pub struct MaterialParams {
     /// Saturated soil with Kozeny-Carman conductivity: its reference solid fraction 1 - n0
     /// (`rho0 / rho_s`); 0 for a constant conductivity.
     pub kozeny_solid: f32,
-    pub _pad: [f32; 3],
+    /// Fluids: the particle shifting coefficient A (0: off).
+    pub shifting: f32,
+    pub _pad: [f32; 2],
 }
 
 /// Stress state of a soil particle (and, on walls, the stress and velocity extrapolated from

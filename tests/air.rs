@@ -12,9 +12,15 @@ use sph3::state::{AIR, HEALTHY, WATER};
 use sph3::{BackendChoice, Scene, Simulation};
 
 /// The rising bubble's liquid and bubble at rest without gravity in a closed unit tank: the
-/// bubble of radius 0.25 at its centre, pressure probes inside it and in the liquid.
+/// bubble of radius 0.25 at its centre, pressure probes inside it and in the liquid. Without
+/// particle shifting: this checks the surface force, and a lattice at rest gains nothing from
+/// shifting (which would first rearrange it: with the case's 2 the jump is 91.72 Pa, -6.41 %,
+/// and the spurious currents 1.78e-2).
 fn resting_bubble() -> Scene {
     common::case_with("rising_bubble", |v| {
+        for m in ["liquid", "bubble"] {
+            v["materials"][m]["shifting"] = serde_json::json!(0.0);
+        }
         v["gravity"] = serde_json::json!([0.0, 0.0]);
         v["domain"] = serde_json::json!({ "min": [-0.06, -0.06], "max": [1.06, 1.06] });
         v["bodies"] = serde_json::json!([

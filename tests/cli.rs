@@ -120,6 +120,18 @@ fn bad_interfaces_are_named() {
     assert_mentions(&msg, &["background_pressure", "-5"]);
     let msg = bubble(|v| v["interface_repulsion"] = serde_json::json!(1.5));
     assert_mentions(&msg, &["interface_repulsion", "1.5"]);
+    let msg = bubble(|v| v["materials"]["liquid"]["shifting"] = serde_json::json!(-1.0));
+    assert_mentions(&msg, &["materials.liquid.shifting", "-1"]);
+    let msg = error_in("granular_collapse", |v| {
+        let soil = v["materials"]
+            .as_object_mut()
+            .unwrap()
+            .values_mut()
+            .next()
+            .unwrap();
+        soil["shifting"] = serde_json::json!(2.0);
+    });
+    assert_mentions(&msg, &["shifting", "fluid particles only"]);
     let msg = bubble(|v| v["bodies"][0]["circle"]["radius"] = serde_json::json!(0.0));
     assert_mentions(&msg, &["bodies[0].circle.radius", "0"]);
     let msg = bubble(|v| {

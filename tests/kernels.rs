@@ -694,6 +694,9 @@ fn bubble_state() -> (sph3::Scene, CpuBackend) {
     let scene = common::case_with("rising_bubble", |v| {
         v["particle_spacing"] = serde_json::json!(0.025);
         v["interface_repulsion"] = serde_json::json!(0.03);
+        for m in ["liquid", "bubble"] {
+            v["materials"][m]["shifting"] = serde_json::json!(2.0);
+        }
         v["bodies"].as_array_mut().unwrap().insert(
             0,
             serde_json::json!({

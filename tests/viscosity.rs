@@ -10,44 +10,6 @@ use sph3::schedule::pass;
 use sph3::state::{AIR, HEALTHY, Particle, WATER};
 use sph3::{BackendChoice, Scene, Simulation};
 
-/// The closed unit tank with free-slip walls.
-fn closed_tank() -> serde_json::Value {
-    serde_json::json!({
-        "tank": { "min": [0.0, 0.0], "max": [1.0, 1.0] }, "open_top": false, "slip": "free"
-    })
-}
-
-/// A closed unit tank of water (rho 1000, mu `mu`) at spacing `dx`, no gravity, holding the
-/// Taylor-Green cell u = U (sin pi x cos pi y, -cos pi x sin pi y), an exact solution between
-/// free-slip walls that decays as exp(-2 pi^2 nu t).
-fn taylor_green(dx: f64, mu: f64, u: f32) -> Scene {
-    let json = serde_json::json!({
-        "name": "taylor_green",
-        "domain": { "min": [-0.1, -0.1], "max": [1.1, 1.1] },
-        "particle_spacing": dx, "smoothing_ratio": 2.0, "kernel": "wendland_c2",
-        "gravity": [0.0, 0.0], "background_pressure": 1000.0,
-        "materials": { "water": {
-            "kind": "water", "density": 1000.0, "viscosity": mu, "sound_speed": 10.0,
-            "viscosity_alpha": 0.0, "delta": 0.1
-        } },
-        "bodies": [
-            { "material": "water", "rectangle": { "min": [0.0, 0.0], "max": [1.0, 1.0] } }
-        ],
-        "walls": [ closed_tank() ],
-        "run": { "end_time": 1.0, "cfl": 0.25, "output_interval": 0.1 }
-    });
-    let mut scene = sph3::parse_scene(&json.to_string(), "taylor_green.json").unwrap();
-    let pi = std::f32::consts::PI;
-    for p in scene.particles.iter_mut().filter(|p| p.phase == WATER) {
-        let [x, y] = p.pos;
-        p.vel = [
-            u * (pi * x).sin() * (pi * y).cos(),
-            -u * (pi * x).cos() * (pi * y).sin(),
-        ];
-    }
-    scene
-}
-
 /// The accelerations `momentum` gives `scene`'s particles at zero pressure (hashed, walls
 /// updated).
 fn viscous_accelerations(scene: &Scene) -> (Vec<Particle>, Vec<[f32; 2]>) {
@@ -96,7 +58,8 @@ fn against_laplacian(
 fn laminar_viscosity_gives_the_laplacian_of_a_taylor_green_cell() {
     let nu = 1.0;
     for dx in [0.025, 0.0125] {
-        let (particles, acc) = viscous_accelerations(&taylor_green(dx, 1000.0 * nu, 1.0));
+        let (particles, acc) =
+            viscous_accelerations(&common::taylor_green(dx, 1000.0 * nu, 1.0, 0.0));
         let inner = |x: f32, y: f32| (0.2..0.8).contains(&x) && (0.2..0.8).contains(&y);
         let (ratio, rms) = against_laplacian(&particles, &acc, nu, inner);
         eprintln!("dx = {dx}: viscous acceleration / nu lap v = {ratio:.4}, RMS error {rms:.4}");
@@ -117,7 +80,8 @@ fn laminar_viscosity_gives_the_laplacian_of_a_taylor_green_cell() {
 fn laminar_viscosity_gives_the_laplacian_beside_free_slip_walls() {
     let nu = 1.0;
     for dx in [0.025, 0.0125] {
-        let (particles, acc) = viscous_accelerations(&taylor_green(dx, 1000.0 * nu, 1.0));
+        let (particles, acc) =
+            viscous_accelerations(&common::taylor_green(dx, 1000.0 * nu, 1.0, 0.0));
         let band = 4.0 * dx as f32;
         let inner = |x: f32| (band..1.0 - band).contains(&x);
         let (ratio, rms) = against_laplacian(&particles, &acc, nu, |x, y| !(inner(x) && inner(y)));
@@ -167,7 +131,7 @@ fn laminar_viscosity_carries_the_shear_stress_across_a_change_of_viscosity() {
             { "material": "air", "rectangle": { "min": [0.0, 0.5], "max": [1.0, 1.0] } },
             { "material": "water", "rectangle": { "min": [0.0, 0.0], "max": [1.0, 1.0] } }
         ],
-        "walls": [ closed_tank() ],
+        "walls": [ common::closed_tank() ],
         "run": { "end_time": 1.0, "cfl": 0.25, "output_interval": 0.1 }
     });
     let mut scene = sph3::parse_scene(&json.to_string(), "sheared_layers.json").unwrap();
@@ -201,7 +165,7 @@ fn laminar_viscosity_carries_the_shear_stress_across_a_change_of_viscosity() {
 /// instead.
 #[test]
 fn a_taylor_green_cell_decays_stably_at_the_viscous_step_limit() {
-    let scene = taylor_green(0.025, 1000.0, 0.5);
+    let scene = common::taylor_green(0.025, 1000.0, 0.5, 0.0);
     let energy = |ps: &[Particle]| -> f64 {
         (ps.iter().filter(|p| p.phase == WATER))
             .map(|p| 0.5 * p.mass as f64 * (p.vel[0] as f64).hypot(p.vel[1] as f64).powi(2))

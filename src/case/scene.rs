@@ -23,6 +23,8 @@ pub struct Material {
     pub viscosity: f64,
     pub delta: f64,
     pub damping: f64,
+    /// Fluids: the particle shifting coefficient A (0: off).
+    pub shifting: f64,
     /// The elasto-plastic model of a soil.
     pub soil: Option<SoilModel>,
 }
@@ -398,6 +400,14 @@ impl Scene {
             _ => 1e30,
         };
         self.viscous_dt_limit().min(capillary)
+    }
+
+    /// Whether any of the scene's fluids shifts its particles.
+    pub fn shifting(&self) -> bool {
+        self.materials
+            .iter()
+            .flatten()
+            .any(|m| m.shifting > 0.0 && self.has(m.slot))
     }
 
     /// Whether the scene's water-air interface carries surface tension.

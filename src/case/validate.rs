@@ -571,6 +571,19 @@ pub(super) fn materials(
                 format!("must be a non-negative rate in 1/s, got {damping}"),
             );
         }
+        let shifting = spec.shifting.unwrap_or(0.0);
+        if !(shifting.is_finite() && (0.0..=10.0).contains(&shifting)) {
+            return fail(
+                format!("{field}.shifting"),
+                format!("must lie in 0..=10, got {shifting}"),
+            );
+        }
+        if soil.is_some() && shifting > 0.0 {
+            return fail(
+                format!("{field}.shifting"),
+                "particle shifting moves fluid particles only: remove it from a soil",
+            );
+        }
         materials[slot as usize] = Some(Material {
             name: name.clone(),
             kind: spec.kind,
@@ -581,6 +594,7 @@ pub(super) fn materials(
             viscosity,
             delta,
             damping,
+            shifting,
             soil,
         });
     }

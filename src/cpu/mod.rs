@@ -14,6 +14,7 @@ pub mod integrate;
 pub mod lanes;
 pub mod momentum;
 pub mod scan;
+pub mod shift;
 pub mod simd;
 pub mod soil;
 pub mod surface;

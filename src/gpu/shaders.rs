@@ -52,6 +52,11 @@ pub const KERNELS: &[(&str, &str, Prelude)] = &[
         Prelude::Neighbours,
     ),
     (
+        "shift",
+        include_str!("../../shaders/shift.wgsl"),
+        Prelude::Neighbours,
+    ),
+    (
         "surface",
         include_str!("../../shaders/surface.wgsl"),
         Prelude::Neighbours,

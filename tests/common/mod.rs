@@ -237,3 +237,46 @@ pub fn check_vtu(bytes: &[u8], n: usize) {
         }
     }
 }
+
+/// The closed unit tank with free-slip walls.
+pub fn closed_tank() -> serde_json::Value {
+    serde_json::json!({
+        "tank": { "min": [0.0, 0.0], "max": [1.0, 1.0] }, "open_top": false, "slip": "free"
+    })
+}
+
+/// A closed unit tank of water (rho 1000, mu `mu`) at spacing `dx`, no gravity, holding the
+/// Taylor-Green cell u = U (sin pi x cos pi y, -cos pi x sin pi y), an exact solution between
+/// free-slip walls that decays as exp(-2 pi^2 nu t); the water shifts its particles with
+/// coefficient `shifting`.
+pub fn taylor_green(dx: f64, mu: f64, u: f32, shifting: f64) -> sph3::Scene {
+    let json = serde_json::json!({
+        "name": "taylor_green",
+        "domain": { "min": [-0.1, -0.1], "max": [1.1, 1.1] },
+        "particle_spacing": dx, "smoothing_ratio": 2.0, "kernel": "wendland_c2",
+        "gravity": [0.0, 0.0], "background_pressure": 1000.0,
+        "materials": { "water": {
+            "kind": "water", "density": 1000.0, "viscosity": mu, "sound_speed": 10.0,
+            "viscosity_alpha": 0.0, "delta": 0.1, "shifting": shifting
+        } },
+        "bodies": [
+            { "material": "water", "rectangle": { "min": [0.0, 0.0], "max": [1.0, 1.0] } }
+        ],
+        "walls": [ closed_tank() ],
+        "run": { "end_time": 1.0, "cfl": 0.25, "output_interval": 0.1 }
+    });
+    let mut scene = sph3::parse_scene(&json.to_string(), "taylor_green.json").unwrap();
+    let pi = std::f32::consts::PI;
+    for p in scene
+        .particles
+        .iter_mut()
+        .filter(|p| p.phase == sph3::state::WATER)
+    {
+        let [x, y] = p.pos;
+        p.vel = [
+            u * (pi * x).sin() * (pi * y).cos(),
+            -u * (pi * x).cos() * (pi * y).sin(),
+        ];
+    }
+    scene
+}

@@ -1,0 +1,106 @@
+// Particle shifting (Lind et al. 2012's Fickian form): each step a fluid particle moves by
+// dr = -A h c0 dt grad C against the gradient of the particle concentration, grad C = dx^2
+// sum_j (1 + R (W_ij / W(dx))^4) grad W_ij over the fluids and the walls (R = 0.2 keeps pairs
+// from clumping; every lattice has the spacing dx, so C counts particles, not the fluid's
+// compression, and is uniform on a lattice at rest). The coefficient A h c0 is a diffusivity,
+// like delta-SPH's delta h c0: it keeps the particles ordered as fast as the flow's strain
+// disorders them, and vanishes with h. Beside the other fluid (its gradient of colour above
+// NORMAL_MIN / h) only the tangential part is kept, so no particle crosses the interface; within
+// the support of a free surface (the divergence of position -dx^2 sum_j r_ij . grad W_ij below
+// SURFACE_DIV, where missing neighbours would push the particles out) there is none. The particle's density follows it, rho += dr . grad rho
+// over its own material. Both go into `carry`, which `drift` adds to this step's update, so the
+// pass writes only its own particle.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(3) var<uniform> dispatch: Dispatch;
+@group(0) @binding(1) var<storage, read> control: Control;
+@group(0) @binding(4) var<storage, read> particles: array<Particle>;
+@group(0) @binding(9) var<storage, read> cell_count: array<u32>;
+@group(0) @binding(10) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(12) var<storage, read> sorted: array<u32>;
+@group(0) @binding(7) var<storage, read_write> carry: array<Carry>;
+
+// Lind et al.'s anti-clumping weight.
+const CLUMP_R: f32 = 0.2;
+// A colour gradient below NORMAL_MIN / h gives no interface normal (as `surface.wgsl`'s).
+const NORMAL_MIN: f32 = 0.1;
+// A divergence of position below this marks a particle within the support of a free surface
+// (2 in the bulk).
+const SURFACE_DIV: f32 = 1.95;
+// The largest shift of one step, in h.
+const MAX_SHIFT: f32 = 0.05;
+
+// dr without its component along the unit vector n.
+fn tangential(dr: vec2<f32>, n: vec2<f32>) -> vec2<f32> {
+    return dr - dot(dr, n) * n;
+}
+
+@compute @workgroup_size(WG)
+fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
+    let i = dispatch_index(gid, nwg);
+    if (i >= dispatch.end || control.dt == 0.0) {
+        return;
+    }
+    let pi = particles[i];
+    if (!is_fluid(pi.phase)) {
+        return;
+    }
+    let mat = params.materials[pi.phase];
+    if (mat.shifting == 0.0) {
+        return;
+    }
+    let sup = support();
+    var grad_c = vec2<f32>(0.0);
+    var grad_rho = vec2<f32>(0.0);
+    var other = vec2<f32>(0.0);
+    var div_r = 0.0;
+    let c = cell_coords(pi.pos);
+    for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
+        let range = neighbour_row(c, n);
+        for (var k = range.x; k < range.y; k++) {
+            let j = sorted[k];
+            let pj = particles[j];
+            let wall_j = is_wall(pj.phase);
+            if (j == i || !(wall_j || is_fluid(pj.phase))) {
+                continue;
+            }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= sup.support2 || r2 == 0.0) {
+                continue;
+            }
+            let rr = sqrt(r2);
+            let w = kernel_w(rr, sup.h, params.kernel_norm, params.kernel);
+            let g = kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
+            let gw = g * r;
+            let f = w * mat.inv_w_dx;
+            let f2 = f * f;
+            grad_c += (1.0 + CLUMP_R * f2 * f2) * gw;
+            div_r -= g * r2;
+            if (pj.phase == pi.phase) {
+                grad_rho += pj.mass / pj.rho * (pj.rho - pi.rho) * gw;
+            } else if (!wall_j) {
+                other += gw;
+            }
+        }
+    }
+    // Every lattice has the spacing dx, so each neighbour counts the rest volume dx^2.
+    let vol0 = pi.mass / mat.rho0;
+    if (vol0 * div_r < SURFACE_DIV) {
+        return;
+    }
+    var dr = -(mat.shifting * sup.h * mat.c0 * control.dt * vol0) * grad_c;
+    let other_abs = length(other);
+    if (vol0 * other_abs >= NORMAL_MIN * sup.inv_h) {
+        dr = tangential(dr, other / other_abs);
+    }
+    let len = length(dr);
+    let most = MAX_SHIFT * sup.h;
+    if (len > most) {
+        dr *= most / len;
+    }
+    var cr = carry[i];
+    cr.pos += dr;
+    cr.rho += dot(dr, grad_rho);
+    carry[i] = cr;
+}
