@@ -1,14 +1,15 @@
 // Particle shifting (Lind et al. 2012's Fickian form): each step a fluid particle moves by
-// dr = -A h c0 dt grad C against the gradient of the particle concentration, grad C = dx^2
+// dr = -A c0 h dt grad C against the gradient of the particle concentration, grad C = dx^2
 // sum_j (1 + R (W_ij / W(dx))^4) grad W_ij over the fluids and the walls (R = 0.2 keeps pairs
 // from clumping; every lattice has the spacing dx, so C counts particles, not the fluid's
-// compression, and is uniform on a lattice at rest). The coefficient A h c0 is a diffusivity,
-// like delta-SPH's delta h c0: it keeps the particles ordered as fast as the flow's strain
-// disorders them, and vanishes with h. Beside the other fluid (its gradient of colour above
-// NORMAL_MIN / h) only the tangential part is kept, so no particle crosses the interface; within
-// the support of a free surface (the divergence of position -dx^2 sum_j r_ij . grad W_ij below
-// SURFACE_DIV, where missing neighbours would push the particles out) there is none. The particle's density follows it, rho += dr . grad rho
-// over its own material. Both go into `carry`, which `drift` adds to this step's update, so the
+// compression, and is uniform on a lattice at rest). A c0 h is a diffusivity, like
+// delta-SPH's delta c0 h, which vanishes with h; c0 is the slowest sound speed of the scene's
+// fluids (the one set from the flow), so both fluids shift alike, and `shifting` holds A c0.
+// Beside the other fluid only the tangential part is kept, so no particle crosses the
+// interface; within the support of a free surface (the divergence of position
+// -dx^2 sum_j r_ij . grad W_ij below SURFACE_DIV, where missing neighbours would push the
+// particles out) there is none. The particle's density follows it, rho += dr . grad rho over
+// its own material. Both go into `carry`, which `drift` adds to this step's update, so the
 // pass writes only its own particle.
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -22,7 +23,8 @@
 
 // Lind et al.'s anti-clumping weight.
 const CLUMP_R: f32 = 0.2;
-// A colour gradient below NORMAL_MIN / h gives no interface normal (as `surface.wgsl`'s).
+// The other fluid's colour gradient, below NORMAL_MIN / h, gives the interface no direction (as
+// `surface.wgsl`'s).
 const NORMAL_MIN: f32 = 0.1;
 // A divergence of position below this marks a particle within the support of a free surface
 // (2 in the bulk).
@@ -89,10 +91,12 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
     if (vol0 * div_r < SURFACE_DIV) {
         return;
     }
-    var dr = -(mat.shifting * sup.h * mat.c0 * control.dt * vol0) * grad_c;
+    var dr = -(mat.shifting * sup.h * control.dt * vol0) * grad_c;
     let other_abs = length(other);
     if (vol0 * other_abs >= NORMAL_MIN * sup.inv_h) {
         dr = tangential(dr, other / other_abs);
+    } else if (other_abs > 0.0) {
+        return;
     }
     let len = length(dr);
     let most = MAX_SHIFT * sup.h;

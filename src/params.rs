@@ -25,6 +25,12 @@ pub fn params_for(scene: &Scene) -> Params {
         ..Default::default()
     };
     let mut materials = [placeholder; crate::state::MATERIAL_SLOTS];
+    // Shifting's sound speed: the slowest fluid's, the one set from the flow (a light fluid's is
+    // raised only to match the water's stiffness), so both fluids shift alike.
+    let shift_c0 = (scene.materials.iter().flatten())
+        .filter(|m| m.soil.is_none() && scene.has(m.slot))
+        .map(|m| m.c0)
+        .fold(f64::INFINITY, f64::min);
     for (slot, m) in scene.materials.iter().enumerate() {
         let Some(m) = m else { continue };
         let mut mp = MaterialParams {
@@ -35,7 +41,11 @@ pub fn params_for(scene: &Scene) -> Params {
             delta: m.delta as f32,
             damping: m.damping as f32,
             viscosity: m.viscosity as f32,
-            shifting: m.shifting as f32,
+            shifting: if m.shifting > 0.0 {
+                (m.shifting * shift_c0) as f32
+            } else {
+                0.0
+            },
             inv_w_dx: 1.0 / w_dx,
             ..placeholder
         };

@@ -155,7 +155,8 @@ pub struct MaterialParams {
     /// Saturated soil with Kozeny-Carman conductivity: its reference solid fraction 1 - n0
     /// (`rho0 / rho_s`); 0 for a constant conductivity.
     pub kozeny_solid: f32,
-    /// Fluids: the particle shifting coefficient A (0: off).
+    /// Fluids: particle shifting's diffusivity over h, A c0 (m/s; 0: off), A the material's
+    /// coefficient and c0 the slowest sound speed of the scene's fluids.
     pub shifting: f32,
     pub _pad: [f32; 2],
 }

@@ -14,8 +14,8 @@ use sph3::{BackendChoice, Scene, Simulation};
 /// The rising bubble's liquid and bubble at rest without gravity in a closed unit tank: the
 /// bubble of radius 0.25 at its centre, pressure probes inside it and in the liquid. Without
 /// particle shifting: this checks the surface force, and a lattice at rest gains nothing from
-/// shifting (which would first rearrange it: with the case's 2 the jump is 91.72 Pa, -6.41 %,
-/// and the spurious currents 1.78e-2).
+/// shifting (which would first rearrange it: with the case's 2 the jump is 90.43 Pa, -7.73 %,
+/// and the spurious currents 1.26e-2).
 fn resting_bubble() -> Scene {
     common::case_with("rising_bubble", |v| {
         for m in ["liquid", "bubble"] {
@@ -233,11 +233,13 @@ fn stable_to(scene: &Scene, end: f64, check: f64, gpu_end: f64) -> Snapshot {
     last
 }
 
-/// Hysing's bubble at a density ratio of 1000 (bubble 1 kg/m^3 with artificial viscosity 0.1,
-/// as `cases/bubbles_in_water.json` gives its air, the rest of test case 1; its sound speed
-/// 316, for the liquid's stiffness) at 20 particles per diameter, to t = 0.75 on
-/// the CPU path, healthy at every 0.05: each fluid's particles and mass exact, no particle of
-/// one fluid caught in the other, the bubble risen. The GPU runs 0.02 s against the CPU path.
+/// Hysing's bubble at a density ratio of 1000 (bubble 1 kg/m^3 with artificial viscosity 0.1
+/// and the interface repulsion 0.02, as real air takes them in `cases/bubbles_in_water.json`,
+/// the rest of test case 1, its shifting included; the bubble's sound speed 316, for the
+/// liquid's stiffness) at 20 particles per diameter, to t = 0.75 on the CPU path, healthy at
+/// every 0.05: each fluid's particles and mass exact, no particle of one fluid caught in the
+/// other, the bubble risen. The GPU runs 0.02 s against the CPU path. (With shifting and no
+/// repulsion 2 particles are caught by t = 0.47; with neither, none.)
 #[test]
 fn the_bubble_holds_at_a_density_ratio_of_1000() {
     let scene = common::case_with("rising_bubble", |v| {
@@ -252,6 +254,7 @@ fn the_bubble_holds_at_a_density_ratio_of_1000() {
         ]);
         v["materials"]["bubble"]["density"] = serde_json::json!(1.0);
         v["materials"]["bubble"]["viscosity_alpha"] = serde_json::json!(0.1);
+        v["interface_repulsion"] = serde_json::json!(0.02);
     });
     let last = stable_to(&scene, 0.75, 0.05, 0.02);
     assert_eq!(

@@ -9,7 +9,8 @@ use crate::state::{is_fluid, is_wall};
 
 /// Lind et al.'s anti-clumping weight (the WGSL `CLUMP_R`).
 pub const CLUMP_R: f32 = 0.2;
-/// A colour gradient below `NORMAL_MIN / h` gives no interface normal (the WGSL `NORMAL_MIN`).
+/// The other fluid's colour gradient, below `NORMAL_MIN / h`, gives the interface no direction
+/// (the WGSL `NORMAL_MIN`, as `surface.rs`'s).
 pub const NORMAL_MIN: f32 = 0.1;
 /// A divergence of position below this marks a particle within the support of a free surface
 /// (the WGSL `SURFACE_DIV`; 2 in the bulk).
@@ -23,7 +24,8 @@ fn tangential(dr: [f32; 2], n: [f32; 2]) -> [f32; 2] {
     [dr[0] - d * n[0], dr[1] - d * n[1]]
 }
 
-/// Adds each moving fluid particle's shift dr = -A h c0 dt grad C to its carried displacement,
+/// Adds each moving fluid particle's shift dr = -A c0 h dt grad C (`shifting` holds A c0) to its
+/// carried displacement,
 /// and dr . grad rho to its carried density.
 pub fn shift(s: &mut State) {
     let b = &mut s.buf;
@@ -81,11 +83,13 @@ pub fn shift(s: &mut State) {
             if vol0 * div_r < SURFACE_DIV {
                 return None;
             }
-            let k = -(mat.shifting * sup.h * mat.c0 * dt * vol0);
+            let k = -(mat.shifting * sup.h * dt * vol0);
             let mut dr = [k * grad_c[0], k * grad_c[1]];
             let other_abs = dot(other, other).sqrt();
             if vol0 * other_abs >= NORMAL_MIN * sup.inv_h {
                 dr = tangential(dr, [other[0] / other_abs, other[1] / other_abs]);
+            } else if other_abs > 0.0 {
+                return None;
             }
             let len = dot(dr, dr).sqrt();
             let most = MAX_SHIFT * sup.h;
