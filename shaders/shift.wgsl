@@ -6,7 +6,8 @@
 // delta-SPH's delta c0 h, which vanishes with h; c0 is the slowest sound speed of the scene's
 // fluids (the one set from the flow), so both fluids shift alike, and `shifting` holds A c0.
 // Beside the other fluid only the tangential part is kept, so no particle crosses the
-// interface; within the support of a free surface (the divergence of position
+// interface (none where the other fluid's colour gradient is too weak to give the interface a
+// direction); within the support of a free surface (the divergence of position
 // -dx^2 sum_j r_ij . grad W_ij below SURFACE_DIV, where missing neighbours would push the
 // particles out) there is none. The particle's density follows it, rho += dr . grad rho over
 // its own material. Both go into `carry`, which `drift` adds to this step's update, so the

@@ -41,7 +41,7 @@ pub fn params_for(scene: &Scene) -> Params {
             delta: m.delta as f32,
             damping: m.damping as f32,
             viscosity: m.viscosity as f32,
-            shifting: if m.shifting > 0.0 {
+            shifting: if m.shifting > 0.0 && shift_c0.is_finite() {
                 (m.shifting * shift_c0) as f32
             } else {
                 0.0

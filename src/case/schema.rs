@@ -125,7 +125,8 @@ pub struct MaterialSpec {
     /// Mass-proportional damping rate, 1/s: acceleration -damping v (default 0).
     pub damping: Option<f64>,
     /// Fluids: particle shifting coefficient A (default 0, off): each step a particle moves by
-    /// -A h |v| dt grad C against the gradient of its particle concentration.
+    /// -A c0 h dt grad C against the gradient of its particle concentration, c0 the slowest
+    /// sound speed of the scene's fluids.
     pub shifting: Option<f64>,
     /// Soil: Young's modulus E, Pa (give two of E, nu, K, G).
     pub youngs_modulus: Option<f64>,

@@ -1,6 +1,7 @@
 //! CPU twin of `shaders/shift.wgsl`: particle shifting against the gradient of the particle
-//! concentration (Lind et al. 2012's Fickian form, diffusivity A h c0), tangential beside the
-//! other fluid, none within the support of a free surface, into `carry` with the density's
+//! concentration (Lind et al. 2012's Fickian form, diffusivity A c0 h with c0 the slowest
+//! fluid's sound speed), tangential beside the other fluid (none where the interface has no
+//! direction), none within the support of a free surface, into `carry` with the density's
 //! first-order correction.
 
 use super::{State, simd};
@@ -25,8 +26,7 @@ fn tangential(dr: [f32; 2], n: [f32; 2]) -> [f32; 2] {
 }
 
 /// Adds each moving fluid particle's shift dr = -A c0 h dt grad C (`shifting` holds A c0) to its
-/// carried displacement,
-/// and dr . grad rho to its carried density.
+/// carried displacement, and dr . grad rho to its carried density.
 pub fn shift(s: &mut State) {
     let b = &mut s.buf;
     let dt = b.control.dt;
