@@ -5,13 +5,13 @@
 // compression, and is uniform on a lattice at rest). A c0 h is a diffusivity, like
 // delta-SPH's delta c0 h, which vanishes with h; c0 is the slowest sound speed of the scene's
 // fluids (the one set from the flow), so both fluids shift alike, and `shifting` holds A c0.
-// Beside the other fluid only the tangential part is kept, so no particle crosses the
-// interface (none where the other fluid's colour gradient is too weak to give the interface a
-// direction); within the support of a free surface (the divergence of position
-// -dx^2 sum_j r_ij . grad W_ij below SURFACE_DIV, where missing neighbours would push the
-// particles out) there is none. The particle's density follows it, rho += dr . grad rho over
-// its own material. Both go into `carry`, which `drift` adds to this step's update, so the
-// pass writes only its own particle.
+// Within a kernel's reach of the other fluid there is none, so the interface's particles move
+// only with the flow (shifted along the interface, particles of one fluid were left in the
+// other); nor within the support of a free surface (the divergence of position
+// -dx^2 sum_j r_ij . grad W_ij below SURFACE_DIV), where the missing neighbours would push the
+// particles out. The particle's density follows it, rho += dr . grad rho over its own
+// material. Both go into `carry`, which `drift` adds to this step's update, so the pass writes
+// only its own particle.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(3) var<uniform> dispatch: Dispatch;
@@ -24,19 +24,11 @@
 
 // Lind et al.'s anti-clumping weight.
 const CLUMP_R: f32 = 0.2;
-// The other fluid's colour gradient, below NORMAL_MIN / h, gives the interface no direction (as
-// `surface.wgsl`'s).
-const NORMAL_MIN: f32 = 0.1;
 // A divergence of position below this marks a particle within the support of a free surface
 // (2 in the bulk).
 const SURFACE_DIV: f32 = 1.95;
 // The largest shift of one step, in h.
 const MAX_SHIFT: f32 = 0.05;
-
-// dr without its component along the unit vector n.
-fn tangential(dr: vec2<f32>, n: vec2<f32>) -> vec2<f32> {
-    return dr - dot(dr, n) * n;
-}
 
 @compute @workgroup_size(WG)
 fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -55,8 +47,8 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
     let sup = support();
     var grad_c = vec2<f32>(0.0);
     var grad_rho = vec2<f32>(0.0);
-    var other = vec2<f32>(0.0);
     var div_r = 0.0;
+    var beside_other = false;
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
@@ -83,22 +75,16 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
             if (pj.phase == pi.phase) {
                 grad_rho += pj.mass / pj.rho * (pj.rho - pi.rho) * gw;
             } else if (!wall_j) {
-                other += gw;
+                beside_other = true;
             }
         }
     }
     // Every lattice has the spacing dx, so each neighbour counts the rest volume dx^2.
     let vol0 = pi.mass / mat.rho0;
-    if (vol0 * div_r < SURFACE_DIV) {
+    if (beside_other || vol0 * div_r < SURFACE_DIV) {
         return;
     }
     var dr = -(mat.shifting * sup.h * control.dt * vol0) * grad_c;
-    let other_abs = length(other);
-    if (vol0 * other_abs >= NORMAL_MIN * sup.inv_h) {
-        dr = tangential(dr, other / other_abs);
-    } else if (other_abs > 0.0) {
-        return;
-    }
     let len = length(dr);
     let most = MAX_SHIFT * sup.h;
     if (len > most) {

@@ -14,8 +14,8 @@ use sph3::{BackendChoice, Scene, Simulation};
 /// The rising bubble's liquid and bubble at rest without gravity in a closed unit tank: the
 /// bubble of radius 0.25 at its centre, pressure probes inside it and in the liquid. Without
 /// particle shifting: this checks the surface force, and a lattice at rest gains nothing from
-/// shifting (which would first rearrange it: with the case's 2 the jump is 90.43 Pa, -7.73 %,
-/// and the spurious currents 1.26e-2).
+/// shifting (which would first rearrange it: with the case's 2 the jump is 91.03 Pa, -7.12 %,
+/// and the spurious currents 1.24e-2).
 fn resting_bubble() -> Scene {
     common::case_with("rising_bubble", |v| {
         for m in ["liquid", "bubble"] {
@@ -239,7 +239,7 @@ fn stable_to(scene: &Scene, end: f64, check: f64, gpu_end: f64) -> Snapshot {
 /// liquid's stiffness) at 20 particles per diameter, to t = 0.75 on the CPU path, healthy at
 /// every 0.05: each fluid's particles and mass exact, no particle of one fluid caught in the
 /// other, the bubble risen. The GPU runs 0.02 s against the CPU path. (With shifting and no
-/// repulsion 2 particles are caught by t = 0.47; with neither, none.)
+/// repulsion 2 particles are caught at t = 0.75; with neither, none.)
 #[test]
 fn the_bubble_holds_at_a_density_ratio_of_1000() {
     let scene = common::case_with("rising_bubble", |v| {

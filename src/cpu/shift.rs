@@ -1,8 +1,7 @@
 //! CPU twin of `shaders/shift.wgsl`: particle shifting against the gradient of the particle
 //! concentration (Lind et al. 2012's Fickian form, diffusivity A c0 h with c0 the slowest
-//! fluid's sound speed), tangential beside the other fluid (none where the interface has no
-//! direction), none within the support of a free surface, into `carry` with the density's
-//! first-order correction.
+//! fluid's sound speed), none within the support of the other fluid or of a free surface, into
+//! `carry` with the density's first-order correction.
 
 use super::{State, simd};
 use crate::kernel::{Support, dot, for_neighbours, kernel_grad, kernel_w};
@@ -10,20 +9,11 @@ use crate::state::{is_fluid, is_wall};
 
 /// Lind et al.'s anti-clumping weight (the WGSL `CLUMP_R`).
 pub const CLUMP_R: f32 = 0.2;
-/// The other fluid's colour gradient, below `NORMAL_MIN / h`, gives the interface no direction
-/// (the WGSL `NORMAL_MIN`, as `surface.rs`'s).
-pub const NORMAL_MIN: f32 = 0.1;
 /// A divergence of position below this marks a particle within the support of a free surface
 /// (the WGSL `SURFACE_DIV`; 2 in the bulk).
 pub const SURFACE_DIV: f32 = 1.95;
 /// The largest shift of one step, in h (the WGSL `MAX_SHIFT`).
 pub const MAX_SHIFT: f32 = 0.05;
-
-/// `dr` without its component along the unit vector `n`.
-fn tangential(dr: [f32; 2], n: [f32; 2]) -> [f32; 2] {
-    let d = dot(dr, n);
-    [dr[0] - d * n[0], dr[1] - d * n[1]]
-}
 
 /// Adds each moving fluid particle's shift dr = -A c0 h dt grad C (`shifting` holds A c0) to its
 /// carried displacement, and dr . grad rho to its carried density.
@@ -49,8 +39,8 @@ pub fn shift(s: &mut State) {
             if mat.shifting == 0.0 {
                 return None;
             }
-            let (mut grad_c, mut grad_rho, mut other) = ([0.0f32; 2], [0.0f32; 2], [0.0f32; 2]);
-            let mut div_r = 0.0f32;
+            let (mut grad_c, mut grad_rho) = ([0.0f32; 2], [0.0f32; 2]);
+            let (mut div_r, mut beside_other) = (0.0f32, false);
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
                 let wall_j = is_wall(pj.phase);
@@ -75,22 +65,16 @@ pub fn shift(s: &mut State) {
                     let d = pj.mass / pj.rho * (pj.rho - pi.rho);
                     grad_rho = [grad_rho[0] + d * gw[0], grad_rho[1] + d * gw[1]];
                 } else if !wall_j {
-                    other = [other[0] + gw[0], other[1] + gw[1]];
+                    beside_other = true;
                 }
             });
             // Every lattice has the spacing dx, so each neighbour counts the rest volume dx^2.
             let vol0 = pi.mass / mat.rho0;
-            if vol0 * div_r < SURFACE_DIV {
+            if beside_other || vol0 * div_r < SURFACE_DIV {
                 return None;
             }
             let k = -(mat.shifting * sup.h * dt * vol0);
             let mut dr = [k * grad_c[0], k * grad_c[1]];
-            let other_abs = dot(other, other).sqrt();
-            if vol0 * other_abs >= NORMAL_MIN * sup.inv_h {
-                dr = tangential(dr, [other[0] / other_abs, other[1] / other_abs]);
-            } else if other_abs > 0.0 {
-                return None;
-            }
             let len = dot(dr, dr).sqrt();
             let most = MAX_SHIFT * sup.h;
             if len > most {
