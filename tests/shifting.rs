@@ -1,6 +1,7 @@
 //! Particle shifting (`shift`): a Taylor-Green cell keeps its exact viscous decay with it and
 //! loses energy too fast without it; a lattice at rest, walls and free surface included, does
-//! not shift; a disordered lattice shifts back toward order. CPU path; the registry's twin test
+//! not shift (but where the surface meets a wall); a disordered lattice shifts back toward
+//! order. CPU path; the registry's twin test
 //! compares the GPU's `shift` with it on the water-air state.
 
 mod common;
