@@ -3,10 +3,11 @@
 //! shares its sites), stored material by material in `state::GROUP_ORDER` so that every
 //! material (and the fluids together) is one contiguous range, and the soil's initial records.
 
+use super::checks::{Check, fail};
 use super::geometry::{Lattice, Region, Taken};
+use super::materials::slot_of;
 use super::scene::Material;
 use super::schema::{CaseFile, InitialStress, MaterialKind};
-use super::validate::{Check, fail, slot_of};
 use crate::physics::soil::artificial_stress;
 use crate::records::RecordSet;
 use crate::state::{self, GROUP_ORDER, Particle, Soil};

@@ -4,10 +4,11 @@
 use std::path::Path;
 
 use super::build;
+use super::checks::{Check, fail};
 use super::geometry::{Lattice, Taken};
 use super::scene::Scene;
 use super::schema::CaseFile;
-use super::validate::{self, Check, fail};
+use super::{bodies, controls, heads, materials, observers, walls};
 use crate::error::{Error, Result};
 use crate::memory;
 use crate::state::SOIL;
@@ -64,13 +65,13 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
     if case.name.trim().is_empty() {
         return fail("name", "must not be empty");
     }
-    let (dx, h) = validate::spacing(&case)?;
-    let regions = validate::body_regions(&case)?;
-    let materials = validate::materials(&case, &regions)?;
-    let walls = validate::wall_regions(&case, dx, h)?;
-    let background_pressure = validate::background_pressure(&case)?;
-    let surface_tension = validate::surface_tension(&case, &materials)?;
-    let interface_repulsion = validate::interface_repulsion(&case)?;
+    let (dx, h) = bodies::spacing(&case)?;
+    let regions = bodies::body_regions(&case)?;
+    let materials = materials::materials(&case, &regions)?;
+    let walls = walls::wall_regions(&case, dx, h)?;
+    let background_pressure = materials::background_pressure(&case)?;
+    let surface_tension = materials::surface_tension(&case, &materials)?;
+    let interface_repulsion = materials::interface_repulsion(&case)?;
 
     // The particle count from the shapes' areas (overlaps counted twice), before any filling.
     let lattice = Lattice::new(dx);
@@ -100,9 +101,9 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
         background_pressure,
         &mut report,
     )?;
-    let run = validate::run_controls(&case.run)?;
-    let observers = validate::observers(&case, &materials)?;
-    let heads = validate::heads(&case, &materials)?;
+    let run = controls::run_controls(&case.run)?;
+    let observers = observers::observers(&case, &materials)?;
+    let heads = heads::heads(&case, &materials)?;
     Ok(Scene {
         name: case.name,
         description: case.description,
