@@ -18,10 +18,10 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use common::{A, G, H, H0, case, tank_bulk_error};
-use sph3::observe::{front, surface_height};
+use sph3::observe::{Select, front, surface_height};
 use sph3::output::plot::{Series, loglog_slope, loglog_svg};
 use sph3::reference::{MARTIN_MOYCE, aligned_front, bui_stations, surface_error};
-use sph3::state::SOIL;
+use sph3::state::{SOIL, WATER};
 use sph3::{BackendChoice, Scene, Simulation};
 
 /// A case's sweep: resolutions at the case's own CFL factor, and other factors at the middle
@@ -129,12 +129,18 @@ fn dam_break(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
     // Fronts every 0.05 in T up to T = 3.4: past the table's end (3.33) on the aligned clock,
     // whose shift is positive here.
     let t_scale = (A / (2.0 * G)).sqrt();
-    let mut samples = vec![(0.0, front(&scene, &sim.particles().unwrap(), 0) / A)];
+    let mut samples = vec![(
+        0.0,
+        front(&scene, &sim.particles().unwrap(), Select::Phase(WATER)) / A,
+    )];
     let clock = Instant::now();
     for k in 1..=68 {
         let t = k as f64 * 0.05;
         sim.advance_to(t * t_scale).unwrap();
-        samples.push((t, front(&scene, &sim.particles().unwrap(), 0) / A));
+        samples.push((
+            t,
+            front(&scene, &sim.particles().unwrap(), Select::Phase(WATER)) / A,
+        ));
     }
     let wall_s = clock.elapsed().as_secs_f64();
     let aligned = aligned_front(&samples)?;
@@ -199,7 +205,7 @@ fn granular(resolution: f64, cfl: f64, backend: BackendChoice) -> Option<Row> {
     let ps = sim.particles().unwrap();
     let wall_s = clock.elapsed().as_secs_f64();
     let heights: Vec<f64> = (bui_stations().iter())
-        .map(|&x| surface_height(&scene, &ps, SOIL, x))
+        .map(|&x| surface_height(&scene, &ps, Select::Phase(SOIL), x))
         .collect();
     Some(Row::measured(
         "granular_collapse",

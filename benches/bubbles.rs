@@ -36,7 +36,7 @@ const DIAMETER: f64 = 0.5;
 /// Each fluid's particle count and mass.
 fn masses(ps: &[Particle]) -> [(usize, f64); 2] {
     [WATER, AIR].map(|phase| {
-        let of: Vec<_> = ps.iter().filter(|p| p.phase == phase).collect();
+        let of: Vec<_> = ps.iter().filter(|p| p.phase() == phase).collect();
         (of.len(), of.iter().map(|p| p.mass as f64).sum())
     })
 }

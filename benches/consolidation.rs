@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 
 use common::{G, case};
 use sph3::case::Quantity;
-use sph3::observe::{heave, probe};
+use sph3::observe::{Select, heave, probe};
 use sph3::state::{SOIL, WATER};
 use sph3::{BackendChoice, Simulation};
 
@@ -72,7 +72,7 @@ fn run(delta: Option<f64>, filter: bool) {
             v["run"]["density_filter_interval"] = serde_json::json!(0);
         }
     });
-    let water = scene.material(WATER).unwrap();
+    let water = scene.first_of(WATER).unwrap();
     let gamma_b = (1.0 - N) * (RHO_S - RHO_W) * G;
     let m = E * (1.0 - NU) / ((1.0 + NU) * (1.0 - 2.0 * NU));
     let (m_v, s) = (1.0 / m, 1.0 / (RHO_W * water.c0 * water.c0));
@@ -97,8 +97,9 @@ fn run(delta: Option<f64>, filter: bool) {
         let t = 0.1 * k as f64;
         sim.advance_to(t).unwrap();
         let ps = sim.particles().unwrap();
-        let excess = probe(&scene, &ps, Some(WATER), Quantity::Pressure, point) - hydrostatic;
-        let settled = -heave(&scene, &ps, SOIL, span);
+        let excess =
+            probe(&scene, &ps, Select::Phase(WATER), Quantity::Pressure, point) - hydrostatic;
+        let settled = -heave(&scene, &ps, Select::Phase(SOIL), span);
         let tf = c_v * t / (DEPTH * DEPTH);
         let u = b * gamma_b * DEPTH * terzaghi(PROBE, tf);
         let s_pred = settlement * (1.0 - b * terzaghi_mean(tf));

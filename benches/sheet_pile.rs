@@ -31,7 +31,7 @@ use std::time::Instant;
 use common::case;
 use sph3::case::{Quantity, Scene};
 use sph3::laplace::{Seepage, SheetPileBox, largest_exit_gradient, pressure_error};
-use sph3::observe::{observed, probe};
+use sph3::observe::{Select, observed, probe};
 use sph3::output::plot::{Scale, Series, svg};
 use sph3::output::render::{render, write_png};
 use sph3::snapshot::Snapshot;
@@ -129,22 +129,32 @@ fn read(scene: &Scene, state: &Snapshot, t: f64) -> Reading {
         h: observed(scene, state, t, "head_loss").unwrap(),
         heave: observed(scene, state, t, "heave").unwrap(),
         exit: observed(scene, state, t, "exit_gradient").unwrap(),
-        soil_speed: probe(scene, ps, Some(SOIL), Quantity::Speed, TENSIOMETER),
-        water_speed: probe(scene, ps, Some(WATER), Quantity::Speed, TENSIOMETER),
-        p: probe(scene, ps, Some(WATER), Quantity::Pressure, TENSIOMETER),
+        soil_speed: probe(scene, ps, Select::Phase(SOIL), Quantity::Speed, TENSIOMETER),
+        water_speed: probe(
+            scene,
+            ps,
+            Select::Phase(WATER),
+            Quantity::Speed,
+            TENSIOMETER,
+        ),
+        p: probe(
+            scene,
+            ps,
+            Select::Phase(WATER),
+            Quantity::Pressure,
+            TENSIOMETER,
+        ),
         loosest: loosest(scene, ps),
     }
 }
 
 fn loosest(scene: &Scene, ps: &[Particle]) -> f64 {
-    let seepage = scene.materials[SOIL as usize]
-        .as_ref()
-        .and_then(|m| m.soil?.seepage);
+    let seepage = scene.first_of(SOIL).and_then(|m| m.soil?.seepage);
     let rho_s = seepage.expect("a saturated sand").grain_density;
     let face = geometry(scene.dx).pile[1];
     let beside = |p: &&Particle| {
         let [x, y] = [p.pos[0] as f64, p.pos[1] as f64];
-        p.phase == SOIL && (face..face + 0.1).contains(&x) && y > TIP - 0.05
+        p.phase() == SOIL && (face..face + 0.1).contains(&x) && y > TIP - 0.05
     };
     (ps.iter().filter(beside)).fold(0.0, |n, p| n.max(1.0 - p.rho as f64 / rho_s))
 }

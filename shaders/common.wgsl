@@ -9,7 +9,12 @@ const WALL_FREE_SLIP: u32 = 3u;
 const WALL_NO_SLIP: u32 = 4u;
 // A particle that left the domain through an open side: it takes part in nothing.
 const REMOVED: u32 = 5u;
-const MATERIAL_SLOTS: u32 = 3u;
+// Phases of moving particles: a phase below this moves.
+const PHASES: u32 = 3u;
+const MAX_MATERIALS: u32 = 16u;
+// A tag holds the phase in its low PHASE_BITS bits and the material id above them.
+const PHASE_BITS: u32 = 8u;
+const PHASE_MASK: u32 = 255u;
 // Bits of Params::open_sides.
 const OPEN_LEFT: u32 = 1u;
 const OPEN_RIGHT: u32 = 2u;
@@ -31,7 +36,7 @@ struct Particle {
     rho: f32,
     p: f32,
     mass: f32,
-    phase: u32,
+    tag: u32,
 }
 
 struct Rate {
@@ -72,12 +77,12 @@ struct MaterialParams {
     inv_w_dx: f32,
     damping: f32,
     viscosity: f32,
-    drag: f32,
+    resistivity: f32,
     buoyancy: f32,
     kozeny_solid: f32,
     shifting: f32,
-    _pad1: f32,
-    _pad2: f32,
+    other_rho0: f32,
+    other_viscosity: f32,
 }
 
 // Soil stress state (tension positive, Pa); on walls the stress and no-slip velocity
@@ -105,7 +110,7 @@ struct Params {
     filter_interval: u32,
     n_partials: u32,
     kernel: u32,
-    materials: array<MaterialParams, 3>,
+    materials: array<MaterialParams, 16>,
     domain_max: vec2<f32>,
     opaque_zero: u32,
     dt_limit: f32,
@@ -114,6 +119,8 @@ struct Params {
     background_pressure: f32,
     surface_tension: f32,
     interface_repulsion: f32,
+    drag: f32,
+    wall_material: u32,
 }
 
 struct Health {
@@ -144,6 +151,20 @@ fn chunk_done() -> bool {
     return control.elapsed >= control.target_time;
 }
 
+// The phase and the material id of a particle's tag. Twins: state::phase_of, material_of.
+fn phase_of(tag: u32) -> u32 {
+    return tag & PHASE_MASK;
+}
+
+fn material_of(tag: u32) -> u32 {
+    return tag >> PHASE_BITS;
+}
+
+// The constants of a particle's material.
+fn material(tag: u32) -> MaterialParams {
+    return params.materials[material_of(tag)];
+}
+
 fn is_wall(phase: u32) -> bool {
     return phase - WALL_FREE_SLIP < 2u;
 }
@@ -153,7 +174,7 @@ fn is_fluid(phase: u32) -> bool {
 }
 
 fn is_moving(phase: u32) -> bool {
-    return phase < MATERIAL_SLOTS;
+    return phase < PHASES;
 }
 
 // Linear invocation index of a (possibly 2D) dispatch of WG-wide workgroups.

@@ -1,5 +1,6 @@
-// Density: the continuity rate (over walls, the particle's own material and, for water and air,
-// the other fluid; with hydrostatically corrected delta-SPH diffusion within a material, so a
+// Density: the continuity rate (over walls, the particle's own phase, every material of it,
+// and, for water and air, the other fluid; with hydrostatically corrected delta-SPH diffusion
+// within a material, so a
 // tank at rest does not drift; it is off between pore-water pairs, where it would add a
 // diffusive flux of its own to Darcy's: delta h c0 g / (c0^2 k) = 2.5x it for Toyoura sand),
 // evaluated with the kicked velocities v(n+1/2) so density and velocity
@@ -22,7 +23,7 @@
 // Pore water: a water particle with soil around it (a drag rate this step); only in scenes whose
 // soil and water exchange drag, where `drag_rate` holds every particle.
 fn is_pore(j: u32) -> bool {
-    return params.materials[SOIL].drag > 0.0 && drag_rate[j] > 0.0;
+    return params.drag > 0.0 && drag_rate[j] > 0.0;
 }
 
 @compute @workgroup_size(WG)
@@ -32,10 +33,11 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
         return;
     }
     let pi = particles[i];
-    if (!is_moving(pi.phase)) {
+    let phase_i = phase_of(pi.tag);
+    if (!is_moving(phase_i)) {
         return;
     }
-    let mat = params.materials[pi.phase];
+    let mat = material(pi.tag);
     let sup = support();
     let delta_coef = 2.0 * mat.delta * sup.h * mat.c0;
     let hydro_coef = hydrostatic_coef(mat);
@@ -50,11 +52,15 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
                 continue;
             }
             let pj = particles[j];
-            let wall_j = is_wall(pj.phase);
-            let own = pj.phase == pi.phase;
-            // A fluid's velocity divergence takes the other fluid's particles too (the
-            // interface moves with both); soil and water stay on their own layers.
-            if (!wall_j && !own && !(is_fluid(pi.phase) && is_fluid(pj.phase))) {
+            let phase_j = phase_of(pj.tag);
+            let wall_j = is_wall(phase_j);
+            // Its own material: the same tag.
+            let own = pj.tag == pi.tag;
+            // A velocity divergence takes every material of the particle's phase (a bonded
+            // interface between two soils, two waters mixing as one fluid) and, for a fluid, the
+            // other fluid's particles too (the interface moves with both); soil and water stay on
+            // their own layers.
+            if (!wall_j && phase_j != phase_i && !(is_fluid(phase_i) && is_fluid(phase_j))) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -97,10 +103,10 @@ fn normalize_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num
         return;
     }
     let pi = particles[i];
-    if (!is_moving(pi.phase)) {
+    if (!is_moving(phase_of(pi.tag))) {
         return;
     }
-    let mat = params.materials[pi.phase];
+    let mat = material(pi.tag);
     let sup = support();
     var num = 0.0;
     var den = 0.0;
@@ -108,8 +114,9 @@ fn normalize_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
+            // The paper's "limited summation for a material focused": its own material only.
             let pj = particles[sorted[k]];
-            if (pj.phase != pi.phase) {
+            if (pj.tag != pi.tag) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -132,7 +139,8 @@ fn commit_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     if (i >= dispatch.end || !filter_due()) {
         return;
     }
-    let phase = particles[i].phase;
+    let tag = particles[i].tag;
+    let phase = phase_of(tag);
     if (!is_moving(phase)) {
         return;
     }
@@ -140,6 +148,6 @@ fn commit_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     particles[i].rho = rho;
     // Soil's pressure is its mean stress, not a function of density.
     if (phase != SOIL) {
-        particles[i].p = eos_pressure(rho, params.materials[phase]);
+        particles[i].p = eos_pressure(rho, material(tag));
     }
 }

@@ -3,8 +3,11 @@
 // u = q + v_s (its continuity is then the mixture's volume balance), so the drag per unit volume
 // is the seepage force j = gamma_w (u - v_s) / k = gamma_w q / k. A soil particle i and a water
 // particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C R_i R_j V_i V_j W_ij /
-// max(M_i, M_j), C = rho_w |g| / k0, R = k0 / k(n) a soil particle's resistivity (1 for water
-// and a constant k), M the particle's own-layer sum of V W (`own_volume`): 1 inside a layer,
+// max(M_i, M_j), C = rho_w |g| / k_ref (`params.drag`), R each particle's resistivity: its
+// material's factor (a soil's k_ref / k, a fluid's mu / mu_w: the pair then takes the soil's
+// permeability and the fluid's viscosity), times k / k(n) by Kozeny-Carman from a soil
+// particle's density where its material asks for it; M the particle's own-layer sum of V W
+// over its phase, every material of it (`own_volume`): 1 inside a layer,
 // less where both layers' supports are cut by a wall, which would otherwise weaken the drag
 // there (by 40 % next to a wall, which let the water seep along walls 28 % faster); the larger
 // of the two keeps it at the surface of one layer inside the other (the soil's surface under
@@ -29,8 +32,10 @@
 // No particle has this phase.
 const NO_PARTNER: u32 = 0xffffffffu;
 
-// The partner phase of a drag pair: water for soil, soil for water, none otherwise.
-fn partner(phase: u32) -> u32 {
+// The partner phase of a drag pair of a particle's tag: water for soil, soil for water, none
+// otherwise.
+fn partner(tag: u32) -> u32 {
+    let phase = phase_of(tag);
     return select(select(NO_PARTNER, SOIL, phase == WATER), WATER, phase == SOIL);
 }
 
@@ -39,18 +44,19 @@ fn partner(phase: u32) -> u32 {
 const SOLID_MIN: f32 = 0.05;
 const SOLID_MAX: f32 = 0.95;
 
-// k0 / k(n) of a soil particle, its conductivity's reciprocal relative to the material's (1 for
-// a constant conductivity and for water): (s / s0)^2 (n0 / n)^3 by Kozeny-Carman, s = s0 rho /
-// rho0 its solid fraction, n = 1 - s its porosity. A pair's drag is C times both members'.
+// A particle's resistivity R: its material's factor, and for a soil whose material follows
+// Kozeny-Carman k / k(n) = (s / s0)^2 (n0 / n)^3 times it, s = s0 rho / rho0 its solid
+// fraction, n = 1 - s its porosity. A pair's drag is C times both members'.
 fn resistivity(p: Particle) -> f32 {
-    let s0 = params.materials[SOIL].kozeny_solid;
-    if (p.phase != SOIL || s0 == 0.0) {
-        return 1.0;
+    let m = material(p.tag);
+    let s0 = m.kozeny_solid;
+    if (s0 == 0.0) {
+        return m.resistivity;
     }
-    let s = clamp(s0 * p.rho / params.materials[SOIL].rho0, SOLID_MIN, SOLID_MAX);
+    let s = clamp(s0 * p.rho / m.rho0, SOLID_MIN, SOLID_MAX);
     let r = s / s0;
     let q = (1.0 - s0) / (1.0 - s);
-    return r * r * q * q * q;
+    return m.resistivity * (r * r * q * q * q);
 }
 
 // 1 / max(M_i, M_j): the pair's share of the drag, corrected where walls cut both layers.
@@ -65,7 +71,8 @@ fn own_volume_sum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         return;
     }
     let pi = particles[i];
-    if (partner(pi.phase) == NO_PARTNER) {
+    let phase_i = phase_of(pi.tag);
+    if (partner(pi.tag) == NO_PARTNER) {
         return;
     }
     let sup = support();
@@ -75,7 +82,7 @@ fn own_volume_sum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let pj = particles[sorted[k]];
-            if (pj.phase == pi.phase) {
+            if (phase_of(pj.tag) == phase_i) {
                 own += volume_weight(pi.pos, pj, sup);
             }
         }
@@ -91,7 +98,7 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
         return;
     }
     let pi = particles[i];
-    let other = partner(pi.phase);
+    let other = partner(pi.tag);
     if (other == NO_PARTNER) {
         drag_rate[i] = 0.0;
         return;
@@ -105,14 +112,14 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (pj.phase == other) {
+            if (phase_of(pj.tag) == other) {
                 let res = res_i * resistivity(pj);
                 partners += volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * res;
             }
         }
     }
     // beta_i = sum_j kappa_ij / m_i = C sum_j V_j W_ij / max(M_i, M_j) / rho_i.
-    drag_rate[i] = params.materials[SOIL].drag * partners / pi.rho;
+    drag_rate[i] = params.drag * partners / pi.rho;
 }
 
 @compute @workgroup_size(WG)
@@ -123,7 +130,7 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         return;
     }
     let pi = particles[i];
-    let other = partner(pi.phase);
+    let other = partner(pi.tag);
     let sup = support();
     let beta_i = drag_rate[i];
     let res_i = resistivity(pi);
@@ -134,7 +141,7 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (pj.phase != other) {
+            if (phase_of(pj.tag) != other) {
                 continue;
             }
             let res = res_i * resistivity(pj);
@@ -143,7 +150,7 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         }
     }
     // dv_i = dt / m_i sum_j kappa_ij (...) = dt C / rho_i sum_j V_j W_ij / max(M_i, M_j) (...).
-    drag_dv[i] = sum * (dt * params.materials[SOIL].drag / pi.rho);
+    drag_dv[i] = sum * (dt * params.drag / pi.rho);
 }
 
 @compute @workgroup_size(WG)
@@ -152,7 +159,7 @@ fn commit_drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     if (i >= dispatch.end || control.dt == 0.0) {
         return;
     }
-    if (partner(particles[i].phase) == NO_PARTNER) {
+    if (partner(particles[i].tag) == NO_PARTNER) {
         return;
     }
     particles[i].vel = particles[i].vel + drag_dv[i];

@@ -25,7 +25,7 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
         return;
     }
     let pi = particles[i];
-    if (pi.phase != WATER) {
+    if (phase_of(pi.tag) != WATER) {
         return;
     }
     var zone = params.n_heads;
@@ -50,12 +50,13 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
             let pj = particles[sorted[k]];
             let r = pi.pos - pj.pos;
             let r2 = dot(r, r);
-            if ((pj.phase == WATER || is_wall(pj.phase)) && r2 < sup.support2) {
+            let phase_j = phase_of(pj.tag);
+            if ((phase_j == WATER || is_wall(phase_j)) && r2 < sup.support2) {
                 sum_w += kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
             }
         }
     }
-    let mat = params.materials[WATER];
+    let mat = material(pi.tag);
     let level = head.level + head.rate * control.elapsed;
     let pressure = max(mat.rho0 * length(params.gravity) * (level - pi.pos.y), 0.0)
         + params.background_pressure;

@@ -54,7 +54,7 @@ fn particle_bad(i: u32, p: Particle) -> u32 {
         code = BAD_PRESSURE;
     } else if (any(p.pos < params.grid_origin) || any(p.pos > params.domain_max)) {
         code = BAD_OUTSIDE;
-    } else if (p.phase == SOIL) {
+    } else if (phase_of(p.tag) == SOIL) {
         let s = soil[i].stress;
         if (!(finite(s.x) && finite(s.y) && finite(s.z) && finite(s.w))) {
             code = BAD_STRESS;
@@ -93,16 +93,17 @@ fn health_partial(
     var removed = 0u;
     if (i < dispatch.end) {
         let p = particles[i];
-        if (p.phase == REMOVED) {
+        let phase = phase_of(p.tag);
+        if (phase == REMOVED) {
             removed = 1u;
-        } else if (!is_wall(p.phase)) {
+        } else if (!is_wall(phase)) {
             bad = particle_bad(i, p);
             if (bad == HEALTHY) {
-                let m = params.materials[p.phase];
+                let m = material(p.tag);
                 let v2 = dot(p.vel, p.vel);
                 let height = p.pos - params.grid_origin;
                 var elastic = 0.0;
-                if (p.phase == SOIL) {
+                if (phase == SOIL) {
                     elastic = soil_energy(soil[i].stress, p.rho, m);
                 } else {
                     elastic = tait_energy(p.rho, m);

@@ -22,7 +22,7 @@ fn kick(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (i >= dispatch.end || dt == 0.0) {
         return;
     }
-    if (!is_moving(particles[i].phase)) {
+    if (!is_moving(phase_of(particles[i].tag))) {
         return;
     }
     particles[i].vel = particles[i].vel + rates[i].acc * dt;
@@ -36,7 +36,7 @@ fn drift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
         return;
     }
     var p = particles[i];
-    if (!is_moving(p.phase)) {
+    if (!is_moving(phase_of(p.tag))) {
         return;
     }
     var c = carry[i];
@@ -52,7 +52,8 @@ fn drift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
     let exits = select(0u, OPEN_LEFT, low.x) | select(0u, OPEN_RIGHT, high.x)
         | select(0u, OPEN_BOTTOM, low.y) | select(0u, OPEN_TOP, high.y);
     if ((exits & params.open_sides) != 0u) {
-        p.phase = REMOVED;
+        // It keeps its material id.
+        p.tag = (p.tag & ~PHASE_MASK) | REMOVED;
         p.vel = vec2<f32>(0.0);
         particles[i] = p;
         carry[i] = c;
@@ -63,11 +64,11 @@ fn drift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
     c.rho = dr - (rho - p.rho);
     p.rho = rho;
     carry[i] = c;
-    if (p.phase == SOIL) {
+    if (phase_of(p.tag) == SOIL) {
         let s = soil[i].stress;
         p.p = -(s.x + s.y + s.w) / 3.0;
     } else {
-        p.p = eos_pressure(p.rho, params.materials[p.phase]);
+        p.p = eos_pressure(p.rho, material(p.tag));
     }
     particles[i] = p;
 }

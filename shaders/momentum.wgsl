@@ -2,8 +2,11 @@
 // artificial viscosity between particles of one fluid and the laminar viscosity of the material
 // as a central pair force (Morris et al.'s weights on the velocity along the pair); between
 // water and air the volume form of Hu & Adams (2006), stable at a density ratio of 1000.
-// `soil_momentum` for soil with its full stress tensor plus the artificial stress, over its own
-// particles; a saturated soil adds its buoyancy. Walls contribute their extrapolated pressure or
+// `soil_momentum` for soil with its full stress tensor plus the artificial stress, over every
+// soil material's particles (a bonded interface between two soils: the pair's artificial
+// viscosity takes the mean of their alpha c0); a saturated soil adds its buoyancy. Fluids of one
+// kind share their equation of state and viscosities, so two of their materials meet as one
+// fluid. Walls contribute their extrapolated pressure or
 // stress; walls carry the fluid's laminar viscosity with the fluid's velocity mirrored (no-slip)
 // or reflected (free-slip). Mass-proportional damping where a material asks.
 
@@ -25,7 +28,7 @@ const ART_EXPONENT: f32 = 2.55;
 // Walls take the soil's reference density with their own volume, so their mass is that of a
 // soil particle whatever the wall's fluid density.
 fn soil_acceleration(i: u32, pi: Particle) -> vec2<f32> {
-    let mat = params.materials[SOIL];
+    let mat = material(pi.tag);
     let sup = support();
     let visc_coef = -mat.alpha * mat.c0 * sup.h;
     let si = soil[i];
@@ -41,8 +44,9 @@ fn soil_acceleration(i: u32, pi: Particle) -> vec2<f32> {
                 continue;
             }
             let pj = particles[j];
-            let wall_j = is_wall(pj.phase);
-            if (!wall_j && pj.phase != SOIL) {
+            let phase_j = phase_of(pj.tag);
+            let wall_j = is_wall(phase_j);
+            if (!wall_j && phase_j != SOIL) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -63,9 +67,15 @@ fn soil_acceleration(i: u32, pi: Particle) -> vec2<f32> {
                 vj = sj.wall_vel;
                 art_j = vec3<f32>(0.0);
             }
+            // Two soils meet with the mean of their alpha c0.
+            var coef = visc_coef;
+            if (!wall_j && pj.tag != pi.tag) {
+                let mj_params = material(pj.tag);
+                coef = -(0.5 * (mat.alpha * mat.c0 + mj_params.alpha * mj_params.c0)) * sup.h;
+            }
             // Walls carry the mirrored soil velocity (free-slip: the normal part only).
             let vr = min(dot(pi.vel - vj, r), 0.0);
-            let visc = visc_coef * vr / ((r2 + sup.eps) * (0.5 * (pi.rho + rho_j)));
+            let visc = coef * vr / ((r2 + sup.eps) * (0.5 * (pi.rho + rho_j)));
             var t = ti + sj.stress.xyz / (rho_j * rho_j) - vec3<f32>(visc, visc, 0.0);
             if (has_art_i || any(art_j != vec3<f32>(0.0))) {
                 let f = kernel_w(rr, sup.h, params.kernel_norm, params.kernel) * mat.inv_w_dx;
@@ -89,12 +99,12 @@ fn central_velocity(v: vec2<f32>, r: vec2<f32>, r2: f32, eps: f32) -> vec2<f32> 
 
 // Gravity and the material's mass-proportional damping.
 fn body_force(pi: Particle) -> vec2<f32> {
-    return params.gravity - params.materials[pi.phase].damping * pi.vel;
+    return params.gravity - material(pi.tag).damping * pi.vel;
 }
 
 // A saturated soil's buoyancy, -(rho_w / rho_s) g where water covers it: the cover is the water's
-// volume around the particle over the soil's (both kernel sums fall short alike at walls and
-// edges), at most 1.
+// volume around the particle over the soil's, every material of each (both kernel sums fall
+// short alike at walls and edges), at most 1.
 fn soil_buoyancy(pi: Particle) -> vec2<f32> {
     let sup = support();
     var water = 0.0;
@@ -104,14 +114,15 @@ fn soil_buoyancy(pi: Particle) -> vec2<f32> {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let pj = particles[sorted[k]];
-            if (pj.phase == WATER) {
+            let phase_j = phase_of(pj.tag);
+            if (phase_j == WATER) {
                 water += volume_weight(pi.pos, pj, sup);
-            } else if (pj.phase == SOIL) {
+            } else if (phase_j == SOIL) {
                 own += volume_weight(pi.pos, pj, sup);
             }
         }
     }
-    return -params.materials[SOIL].buoyancy * min(water / own, 1.0) * params.gravity;
+    return -material(pi.tag).buoyancy * min(water / own, 1.0) * params.gravity;
 }
 
 @compute @workgroup_size(WG)
@@ -121,11 +132,11 @@ fn soil_momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wor
         return;
     }
     let pi = particles[i];
-    if (!is_moving(pi.phase)) {
+    if (!is_moving(phase_of(pi.tag))) {
         return;
     }
     var acc = soil_acceleration(i, pi) + body_force(pi);
-    if (params.materials[SOIL].buoyancy > 0.0) {
+    if (material(pi.tag).buoyancy > 0.0) {
         acc += soil_buoyancy(pi);
     }
     rates[i].acc = acc;
@@ -138,10 +149,11 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
         return;
     }
     let pi = particles[i];
-    if (!is_moving(pi.phase)) {
+    let phase_i = phase_of(pi.tag);
+    if (!is_moving(phase_i)) {
         return;
     }
-    let mat = params.materials[pi.phase];
+    let mat = material(pi.tag);
     let sup = support();
     let visc_coef = 2.0 * (-mat.alpha * mat.c0 * sup.h);
     let lam_coef = 2.0 * mat.viscosity / pi.rho;
@@ -157,8 +169,9 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
                 continue;
             }
             let pj = particles[j];
-            let wall_j = is_wall(pj.phase);
-            if (!wall_j && !is_fluid(pj.phase)) {
+            let phase_j = phase_of(pj.tag);
+            let wall_j = is_wall(phase_j);
+            if (!wall_j && !is_fluid(phase_j)) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -171,7 +184,7 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
             let grad = r * s;
             let v = pi.vel - pj.vel;
             let vol_j = pj.mass / pj.rho;
-            if (!wall_j && pj.phase != pi.phase) {
+            if (!wall_j && phase_j != phase_i) {
                 // The other fluid (Hu & Adams 2006): (V_i^2 + V_j^2) / m_i times the pair's
                 // density-weighted pressure (rho_j p_i + rho_i p_j) / (rho_i + rho_j) and
                 // harmonic-mean viscosity 2 mu_i mu_j / (mu_i + mu_j); no artificial viscosity.
@@ -181,7 +194,7 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
                 let vv = (vol_i * vol_i + vol_j * vol_j) / pi.mass;
                 let p_ij = (pj.rho * pi.p + pi.rho * pj.p) / (pi.rho + pj.rho)
                     + params.interface_repulsion * (abs(pi.p) + abs(pj.p));
-                let mu_j = params.materials[pj.phase].viscosity;
+                let mu_j = mat.other_viscosity;
                 let mu_sum = mat.viscosity + mu_j;
                 var mu_ij = 0.0;
                 if (mu_sum > 0.0) {
@@ -192,11 +205,11 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
                 continue;
             }
             // A wall meets the fluid as the fluid at the wall's pressure: its density in i's
-            // material (`wall_state` wrote water's), with its own volume.
+            // material (`wall_state` wrote the wall material's), with its own volume.
             var rho_j = pj.rho;
             var m_j = pj.mass;
             if (wall_j) {
-                if (pi.phase == AIR) {
+                if (material_of(pi.tag) != params.wall_material) {
                     rho_j = eos_density(pj.p, mat);
                 }
                 m_j = rho_j * vol_j;

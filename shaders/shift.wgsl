@@ -37,10 +37,11 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
         return;
     }
     let pi = particles[i];
-    if (!is_fluid(pi.phase)) {
+    let phase_i = phase_of(pi.tag);
+    if (!is_fluid(phase_i)) {
         return;
     }
-    let mat = params.materials[pi.phase];
+    let mat = material(pi.tag);
     if (mat.shifting == 0.0) {
         return;
     }
@@ -55,8 +56,9 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            let wall_j = is_wall(pj.phase);
-            if (j == i || !(wall_j || is_fluid(pj.phase))) {
+            let phase_j = phase_of(pj.tag);
+            let wall_j = is_wall(phase_j);
+            if (j == i || !(wall_j || is_fluid(phase_j))) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -72,7 +74,7 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
             let f2 = f * f;
             grad_c += (1.0 + CLUMP_R * f2 * f2) * gw;
             div_r -= g * r2;
-            if (pj.phase == pi.phase) {
+            if (phase_j == phase_i) {
                 grad_rho += pj.mass / pj.rho * (pj.rho - pi.rho) * gw;
             } else if (!wall_j) {
                 beside_other = true;

@@ -131,10 +131,12 @@ fn soil_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
         return;
     }
     let pi = particles[i];
-    if (!is_moving(pi.phase)) {
+    if (!is_moving(phase_of(pi.tag))) {
         return;
     }
-    let m = params.materials[SOIL];
+    // Its own material's model; the velocity gradient over every soil material (a bonded
+    // interface).
+    let m = material(pi.tag);
     let sup = support();
     // Velocity gradient sum_j V_j (v_j - v_i) (x) grad_i W_ij, walls with their mirrored soil
     // velocity, and the moment matrix B = sum_j V_j (x_j - x_i) (x) grad_i W_ij that corrects it.
@@ -150,9 +152,10 @@ fn soil_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
             }
             let pj = particles[j];
             var vj = pj.vel;
-            if (is_wall(pj.phase)) {
+            let phase_j = phase_of(pj.tag);
+            if (is_wall(phase_j)) {
                 vj = soil[j].wall_vel;
-            } else if (pj.phase != SOIL) {
+            } else if (phase_j != SOIL) {
                 continue;
             }
             let r = pi.pos - pj.pos;

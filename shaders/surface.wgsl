@@ -26,8 +26,11 @@ const NORMAL_MIN: f32 = 0.1;
 // support).
 const DET_MIN: f32 = 0.01;
 
+// Whether particles of tags a and b are of the two fluids (water and air, any material of each).
 fn other_fluid(a: u32, b: u32) -> bool {
-    return a != b && is_fluid(a) && is_fluid(b);
+    let pa = phase_of(a);
+    let pb = phase_of(b);
+    return pa != pb && is_fluid(pa) && is_fluid(pb);
 }
 
 @compute @workgroup_size(WG)
@@ -37,7 +40,7 @@ fn colour_gradient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
         return;
     }
     let pi = particles[i];
-    if (!is_fluid(pi.phase)) {
+    if (!is_fluid(phase_of(pi.tag))) {
         return;
     }
     let sup = support();
@@ -48,7 +51,7 @@ fn colour_gradient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let pj = particles[sorted[k]];
-            if (!other_fluid(pi.phase, pj.phase)) {
+            if (!other_fluid(pi.tag, pj.tag)) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -72,7 +75,8 @@ fn surface_tension(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
         return;
     }
     let pi = particles[i];
-    if (!is_fluid(pi.phase)) {
+    let phase_i = phase_of(pi.tag);
+    if (!is_fluid(phase_i)) {
         return;
     }
     let sup = support();
@@ -93,7 +97,8 @@ fn surface_tension(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (j == i || !is_fluid(pj.phase)) {
+            let phase_j = phase_of(pj.tag);
+            if (j == i || !is_fluid(phase_j)) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -109,7 +114,7 @@ fn surface_tension(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
             // The other fluid's gradient points the other way: reversed, the normals form one
             // field across the interface.
             var nj = gj / len_j;
-            if (pj.phase != pi.phase) {
+            if (phase_j != phase_i) {
                 nj = -nj;
             }
             let rr = sqrt(r2);
@@ -132,6 +137,6 @@ fn surface_tension(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
     }
     // The force per volume -sigma (div n) grad c, weighted rho_i / (rho_i + rho_other) so that
     // the two sides' shares add to one jump, over rho_i.
-    let other = params.materials[WATER + AIR - pi.phase].rho0;
+    let other = material(pi.tag).other_rho0;
     rates[i].acc += -params.surface_tension * div_n / (pi.rho + other) * gi;
 }

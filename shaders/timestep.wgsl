@@ -16,11 +16,11 @@ var<workgroup> mins: array<f32, WG>;
 
 fn particle_dt(i: u32) -> f32 {
     let pi = particles[i];
-    if (!is_moving(pi.phase)) {
+    if (!is_moving(phase_of(pi.tag))) {
         return BIG;
     }
     let h = params.h;
-    let c0 = params.materials[pi.phase].c0;
+    let c0 = material(pi.tag).c0;
     var dt = params.cfl * h / (c0 + length(pi.vel));
     let a = length(rates[i].acc);
     if (a > 0.0) {
@@ -69,7 +69,7 @@ fn dt_final(@builtin(local_invocation_index) lid: u32) {
     if (lid == 0u) {
         var step_dt = mins[0];
         if (step_dt >= BIG) {
-            step_dt = params.cfl * params.h / params.materials[0].c0;
+            step_dt = params.cfl * params.h / params.materials[params.wall_material].c0;
         }
         step_dt = min(step_dt, params.dt_limit);
         if (chunk_done()) {

@@ -34,7 +34,7 @@ fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!is_fluid(pj.phase)) {
+            if (!is_fluid(phase_of(pj.tag))) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -64,14 +64,14 @@ fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     if (sum_w > 0.0) {
         p = max((sum_pw + dot(params.gravity, sum_rho_r)) / sum_w, 0.0);
         let vf = sum_vw / sum_w;
-        if (pi.phase == WALL_NO_SLIP) {
+        if (phase_of(pi.tag) == WALL_NO_SLIP) {
             v = -vf;
         } else {
             v = reflect_velocity(vf, nrm);
         }
     }
     particles[i].p = p;
-    particles[i].rho = eos_density(p, params.materials[0]);
+    particles[i].rho = eos_density(p, params.materials[params.wall_material]);
     particles[i].vel = v;
     rates[i].acc = nrm;
 }
@@ -118,7 +118,7 @@ fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (pj.phase != SOIL) {
+            if (phase_of(pj.tag) != SOIL) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -140,7 +140,7 @@ fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
         let gr = dot(params.gravity, sum_rho_r) / sum_w;
         var sf = sum_sw / sum_w;
         let vf = sum_vw / sum_w;
-        if (pi.phase == WALL_NO_SLIP) {
+        if (phase_of(pi.tag) == WALL_NO_SLIP) {
             v = -vf;
         } else {
             let len = length(sum_rw);

@@ -1,15 +1,18 @@
-//! Steady seepage under a sheet pile on a grid: the Laplace equation for the head in a box of
-//! homogeneous, isotropic sand with an impermeable floor and sides and an impermeable pile, the
-//! head given on the sand surface on each side of the pile; and Terzaghi's prism criterion for
-//! piping from it. The reference the sheet-pile case's pore pressures and critical head are
+//! Steady seepage under a sheet pile on a grid: the head's equation div (k grad H) = 0 in a box
+//! of isotropic ground (homogeneous, or of a conductivity that varies from cell to cell: layered
+//! ground) with an impermeable floor and sides and an impermeable pile, the head given on the
+//! ground's surface on each side of the pile; and Terzaghi's prism criterion for piping from
+//! it. The reference the sheet-pile case's pore pressures and critical head are
 //! compared with (`VALIDATION.md` section 4).
 //!
-//! Finite volumes on square cells (a five-point stencil), solved by conjugate gradients in f64
-//! for the normalised head phi = (H - H_down) / (H_up - H_down), which the Laplace equation's
-//! linearity makes independent of the head loss.
+//! Finite volumes on square cells (a five-point stencil, each face's conductance the harmonic
+//! mean of its two cells' conductivities, which carries the flux across a change of
+//! conductivity exactly), solved by conjugate gradients in f64 for the normalised head
+//! phi = (H - H_down) / (H_up - H_down), which the equation's linearity makes independent of the
+//! head loss (and of the conductivity's scale).
 
 use crate::case::{Quantity, Scene};
-use crate::observe::{gradient, probe};
+use crate::observe::{Select, gradient, probe};
 use crate::state::{Particle, WATER};
 
 /// The sand of a sheet-pile box: x in [0, width], y in [0, depth] (the sand surface), with the
@@ -41,9 +44,16 @@ pub struct Seepage {
 }
 
 impl Seepage {
-    /// Solves on cells of size `cell` (at least 8 across the pile's embedment; the box and the
-    /// pile's edges need not fall on cell edges: a cell whose centre is in the pile is pile).
+    /// Solves for homogeneous ground on cells of size `cell` (at least 8 across the pile's
+    /// embedment; the box and the pile's edges need not fall on cell edges: a cell whose centre
+    /// is in the pile is pile).
     pub fn solve(geometry: SheetPileBox, cell: f64) -> Seepage {
+        Self::solve_with(geometry, cell, |_, _| 1.0)
+    }
+
+    /// Solves for ground of conductivity `k(x, y)` (any unit: only its ratios count), taken at
+    /// each cell's centre.
+    pub fn solve_with(geometry: SheetPileBox, cell: f64, k: impl Fn(f64, f64) -> f64) -> Seepage {
         let nx = (geometry.width / cell).round() as usize;
         let ny = (geometry.depth / cell).round() as usize;
         let centre = |i: usize, j: usize| ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
@@ -54,6 +64,15 @@ impl Seepage {
             })
             .collect();
         let solid = &solid;
+        let conductivity: Vec<f64> = (0..nx * ny)
+            .map(|c| {
+                let (x, y) = centre(c % nx, c / nx);
+                k(x, y)
+            })
+            .collect();
+        let k = &conductivity;
+        // A face's conductance: the harmonic mean of its cells' (1 in homogeneous ground).
+        let face = |a: usize, b: usize| 2.0 * k[a] * k[b] / (k[a] + k[b]);
         // Surface cells carry a Dirichlet face (half a cell away: conductance 2) with phi = 1
         // upstream, 0 downstream.
         let top = |i: usize| -> Option<f64> {
@@ -64,44 +83,45 @@ impl Seepage {
             let (x, _) = centre(i, ny - 1);
             Some(if x < geometry.pile[0] { 1.0 } else { 0.0 })
         };
-        let neighbours = |k: usize| {
-            let (i, j) = (k % nx, k / nx);
+        let neighbours = |c: usize| {
+            let (i, j) = (c % nx, c / nx);
             let mut n = [usize::MAX; 4];
             if i > 0 {
-                n[0] = k - 1;
+                n[0] = c - 1;
             }
             if i + 1 < nx {
-                n[1] = k + 1;
+                n[1] = c + 1;
             }
             if j > 0 {
-                n[2] = k - nx;
+                n[2] = c - nx;
             }
             if j + 1 < ny {
-                n[3] = k + nx;
+                n[3] = c + nx;
             }
             n.into_iter().filter(move |&m| m != usize::MAX && !solid[m])
         };
-        // A phi = b with A = the (positive definite) negative Laplacian.
+        // A phi = b with A = -div (k grad), symmetric positive definite.
         let apply = |phi: &[f64], out: &mut [f64]| {
-            for k in 0..nx * ny {
-                if solid[k] {
-                    out[k] = 0.0;
+            for c in 0..nx * ny {
+                if solid[c] {
+                    out[c] = 0.0;
                     continue;
                 }
                 let mut s = 0.0;
-                for m in neighbours(k) {
-                    s += phi[k] - phi[m];
+                for m in neighbours(c) {
+                    s += face(c, m) * (phi[c] - phi[m]);
                 }
-                if k >= (ny - 1) * nx && top(k % nx).is_some() {
-                    s += 2.0 * phi[k];
+                if c >= (ny - 1) * nx && top(c % nx).is_some() {
+                    s += 2.0 * k[c] * phi[c];
                 }
-                out[k] = s;
+                out[c] = s;
             }
         };
         let mut b = vec![0.0; nx * ny];
         for i in 0..nx {
             if let Some(v) = top(i) {
-                b[(ny - 1) * nx + i] = 2.0 * v;
+                let c = (ny - 1) * nx + i;
+                b[c] = 2.0 * k[c] * v;
             }
         }
         let mut phi = vec![0.0; nx * ny];
@@ -206,9 +226,7 @@ pub fn pressure_field(
     clear: f64,
 ) -> Vec<f64> {
     let g = seepage.geometry;
-    let rho_w = scene.materials[WATER as usize]
-        .as_ref()
-        .map_or(f64::NAN, |m| m.rho0);
+    let rho_w = scene.first_of(WATER).map_or(f64::NAN, |m| m.rho0);
     let (dx, rho_g) = (scene.dx, rho_w * scene.gravity[1].abs());
     let n = |len: f64| (len / dx).round() as usize;
     let mut errs = Vec::new();
@@ -219,7 +237,13 @@ pub fn pressure_field(
             if x < clear || x > g.width - clear || y < clear || !off_pile {
                 continue;
             }
-            let p = probe(scene, particles, Some(WATER), Quantity::Pressure, [x, y]);
+            let p = probe(
+                scene,
+                particles,
+                Select::Phase(WATER),
+                Quantity::Pressure,
+                [x, y],
+            );
             let head = level + h * seepage.phi(x, y);
             errs.push((p - rho_g * (head - y)) / (rho_g * h));
         }
@@ -359,6 +383,63 @@ mod tests {
             assert!(
                 (a - coarse.phi(x, y)).abs() < 3e-3,
                 "phi({x}, {y}) grid-dependent"
+            );
+        }
+    }
+
+    /// Layered ground: any constant conductivity gives the homogeneous solution; a layer below
+    /// the pile's tip a million times less permeable leaves the ground above it as a box of that
+    /// depth on an impermeable floor (to 1e-4); a layer ten times less permeable converges with
+    /// the grid.
+    #[test]
+    fn layered_ground_meets_its_limits_and_converges() {
+        let g = SheetPileBox {
+            width: 0.8,
+            depth: 0.3,
+            pile: [0.39, 0.41],
+            tip: 0.2,
+        };
+        let cell = 0.005;
+        let plain = Seepage::solve(g, cell);
+        let scaled = Seepage::solve_with(g, cell, |_, _| 3.0);
+        let off = (plain.phi.iter().zip(&scaled.phi))
+            .filter(|(a, _)| a.is_finite())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(
+            off < 1e-9,
+            "a constant conductivity of 3 moves phi by {off:e}"
+        );
+        let floor = 0.1;
+        let sealed = Seepage::solve_with(g, cell, |_, y| if y < floor { 1e-6 } else { 1.0 });
+        let shallow = Seepage::solve(
+            SheetPileBox {
+                depth: g.depth - floor,
+                tip: g.tip - floor,
+                ..g
+            },
+            cell,
+        );
+        for (x, y) in [(0.2, 0.15), (0.45, 0.12), (0.6, 0.25), (0.35, 0.2)] {
+            let (a, b) = (sealed.phi(x, y), shallow.phi(x, y - floor));
+            assert!((a - b).abs() < 1e-4, "phi({x}, {y}) = {a}, shallow box {b}");
+        }
+        // Ten times less permeable below y = 0.1: the solution converges with the grid as the
+        // homogeneous one does (the conductance of a face across the change is exact for a
+        // layer boundary on cell faces).
+        let layered =
+            |cell: f64| Seepage::solve_with(g, cell, |_, y| if y < floor { 0.1 } else { 1.0 });
+        let (coarse, fine) = (layered(cell), layered(0.5 * cell));
+        for (x, y) in [
+            (0.2, 0.05),
+            (0.2, 0.15),
+            (0.45, 0.12),
+            (0.6, 0.25),
+            (0.35, 0.1),
+        ] {
+            let (a, b) = (coarse.phi(x, y), fine.phi(x, y));
+            assert!(
+                (a - b).abs() < 3e-3,
+                "phi({x}, {y}) = {a} at {cell} m, {b} at half"
             );
         }
     }

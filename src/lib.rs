@@ -12,7 +12,8 @@
 //! let mut sim = Simulation::new(scene, BackendChoice::Cpu)?;
 //! sim.advance_to(0.002)?;
 //! let state = sim.snapshot()?;
-//! let front = sph3::observe::front(sim.scene(), &state.particles, sph3::state::WATER);
+//! let water = sph3::observe::Select::Phase(sph3::state::WATER);
+//! let front = sph3::observe::front(sim.scene(), &state.particles, water);
 //! assert!(front > 0.05);
 //! # Ok::<(), sph3::Error>(())
 //! ```

@@ -163,12 +163,25 @@ fn check_report(s: &sph3::Scene) -> String {
         s.dx,
         s.h
     );
-    for m in s.materials.iter().flatten() {
+    let drag = s.drag_reference();
+    for m in &s.materials {
         let _ = write!(
             out,
-            "  {}: {:?}, rho0 {} kg/m^3, sound speed {:.3} m/s, viscosity alpha {}",
-            m.name, m.kind, m.rho0, m.c0, m.alpha
+            "  {} (material {}): {:?}, rho0 {} kg/m^3, sound speed {:.3} m/s, viscosity alpha {}",
+            m.name, m.id, m.kind, m.rho0, m.c0, m.alpha
         );
+        if let (Some(seepage), Some(drag)) = (m.soil.and_then(|s| s.seepage), drag) {
+            let _ = write!(
+                out,
+                ", saturated: n {}, k {:e} m/s (intrinsic permeability {:.4e} m^2), grains {} \
+                 kg/m^3, {:?} conductivity",
+                seepage.porosity,
+                seepage.conductivity,
+                drag.permeability(seepage.conductivity),
+                seepage.grain_density,
+                seepage.law
+            );
+        }
         let _ = match &m.soil {
             Some(soil) => writeln!(
                 out,

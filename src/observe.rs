@@ -14,7 +14,36 @@ use crate::params::params_for;
 use crate::physics::energy::soil_energy;
 use crate::records::RecordSet;
 use crate::snapshot::Snapshot;
-use crate::state::{AIR, Particle, SOIL, Soil, WATER, is_moving};
+use crate::state::{Particle, SOIL, Soil, WATER, is_fluid, is_moving};
+
+/// The moving particles an observer reads: all of them, those of a phase (every material of
+/// it), or those of one material.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Select {
+    All,
+    /// `state::SOIL`, `WATER` or `AIR`.
+    Phase(u32),
+    /// A material id.
+    Material(u32),
+}
+
+impl Select {
+    /// Every moving particle, or those of the material `id`.
+    pub fn material_or_all(id: Option<u32>) -> Self {
+        id.map_or(Select::All, Select::Material)
+    }
+
+    /// Whether `p` is one of them.
+    #[inline]
+    pub fn holds(self, p: &Particle) -> bool {
+        is_moving(p.phase())
+            && match self {
+                Select::All => true,
+                Select::Phase(phase) => p.phase() == phase,
+                Select::Material(id) => p.material() == id,
+            }
+    }
+}
 
 /// Values of one observer on a snapshot of all particles (walls included), one per column
 /// (see [`Observer::columns`]) at time `t`; appended to `out`.
@@ -28,26 +57,39 @@ pub fn evaluate(obs: &Observer, scene: &Scene, state: &Snapshot, t: f64, out: &m
         } => {
             out.push(scene.heads[*upstream].level_at(t).0 - scene.heads[*downstream].level_at(t).0)
         }
-        Observer::SurfaceProfile { slot, stations, .. } => out.extend(
-            stations
-                .iter()
-                .map(|&x| surface_height(scene, particles, *slot, x)),
+        Observer::SurfaceProfile {
+            material, stations, ..
+        } => out.extend(
+            (stations.iter())
+                .map(|&x| surface_height(scene, particles, Select::Material(*material), x)),
         ),
         Observer::BlockEdge {
-            slot, threshold, ..
+            material,
+            threshold,
+            ..
         } => out.push(match state.records::<Soil>() {
-            Some(soil) => block_edge(scene, particles, soil, *slot, *threshold),
+            Some(soil) => block_edge(
+                scene,
+                particles,
+                soil,
+                Select::Material(*material),
+                *threshold,
+            ),
             None => f64::NAN,
         }),
         Observer::Probe {
             quantity: Quantity::Stress(k),
             point,
-            slot,
+            material,
             ..
         } => out.push(match state.records::<Soil>() {
-            Some(soil) => interpolate(scene, particles, *slot, *point, |i, _| {
-                soil[i].stress[*k] as f64
-            }),
+            Some(soil) => interpolate(
+                scene,
+                particles,
+                Select::material_or_all(*material),
+                *point,
+                |i, _| soil[i].stress[*k] as f64,
+            ),
             None => f64::NAN,
         }),
         _ => out.push(value(obs, scene, particles)),
@@ -65,47 +107,75 @@ pub fn observed(scene: &Scene, state: &Snapshot, t: f64, name: &str) -> Option<f
 
 /// Value of a one-column observer.
 fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
-    let moving = |slot: Option<u32>| {
-        particles
-            .iter()
-            .filter(move |p| is_moving(p.phase) && slot.is_none_or(|s| p.phase == s))
+    let moving = |material: Option<u32>| {
+        let of = Select::material_or_all(material);
+        particles.iter().filter(move |p| of.holds(p))
     };
+    let m = Select::Material;
     match obs {
-        Observer::Front { slot, origin, .. } => front(scene, particles, *slot) - origin,
+        Observer::Front {
+            material, origin, ..
+        } => front(scene, particles, m(*material)) - origin,
         Observer::Probe {
             quantity,
             point,
-            slot,
+            material,
             ..
-        } => probe(scene, particles, *slot, *quantity, *point),
-        Observer::KineticEnergy { slot, .. } => {
-            moving(*slot).map(|p| 0.5 * p.mass as f64 * speed2(p)).sum()
-        }
-        Observer::PotentialEnergy { slot, .. } => moving(*slot)
+        } => probe(
+            scene,
+            particles,
+            Select::material_or_all(*material),
+            *quantity,
+            *point,
+        ),
+        Observer::KineticEnergy { material, .. } => moving(*material)
+            .map(|p| 0.5 * p.mass as f64 * speed2(p))
+            .sum(),
+        Observer::PotentialEnergy { material, .. } => moving(*material)
             .map(|p| {
                 -(p.mass as f64)
                     * (scene.gravity[0] * p.pos[0] as f64 + scene.gravity[1] * p.pos[1] as f64)
             })
             .sum(),
-        Observer::MaxSpeed { slot, .. } => {
-            moving(*slot).map(|p| speed2(p).sqrt()).fold(0.0, f64::max)
+        Observer::MaxSpeed { material, .. } => moving(*material)
+            .map(|p| speed2(p).sqrt())
+            .fold(0.0, f64::max),
+        Observer::SurfaceHeight { material, x, .. } => {
+            surface_height(scene, particles, m(*material), *x)
         }
-        Observer::SurfaceHeight { slot, x, .. } => surface_height(scene, particles, *slot, *x),
-        Observer::DarcyFlux { slot, y, span, .. } => {
-            darcy_flux(scene, particles, *slot, *y, span_of(scene, *slot, *span))
-        }
-        Observer::Heave { slot, span, .. } => {
-            heave(scene, particles, *slot, span_of(scene, *slot, *span))
-        }
+        Observer::DarcyFlux {
+            material, y, span, ..
+        } => darcy_flux(
+            scene,
+            particles,
+            m(*material),
+            *y,
+            span_of(scene, m(*material), *span),
+        ),
+        Observer::Heave { material, span, .. } => heave(
+            scene,
+            particles,
+            m(*material),
+            span_of(scene, m(*material), *span),
+        ),
         Observer::Gradient {
-            slot,
+            material,
             between,
             span,
             ..
-        } => gradient(scene, particles, *between, span_of(scene, *slot, *span)),
-        Observer::CentroidY { slot, .. } => mass_mean(particles, *slot, |p| p.pos[1] as f64),
-        Observer::RiseVelocity { slot, .. } => mass_mean(particles, *slot, |p| p.vel[1] as f64),
-        Observer::Circularity { slot, .. } => circularity(scene, particles, *slot),
+        } => gradient(
+            scene,
+            particles,
+            *between,
+            span_of(scene, m(*material), *span),
+        ),
+        Observer::CentroidY { material, .. } => {
+            mass_mean(particles, m(*material), |p| p.pos[1] as f64)
+        }
+        Observer::RiseVelocity { material, .. } => {
+            mass_mean(particles, m(*material), |p| p.vel[1] as f64)
+        }
+        Observer::Circularity { material, .. } => circularity(scene, particles, m(*material)),
         Observer::SurfaceProfile { .. }
         | Observer::BlockEdge { .. }
         | Observer::HeadLoss { .. } => {
@@ -115,9 +185,9 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
 }
 
 /// Mass-weighted mean of `f` over a material's moving particles (NaN without any).
-fn mass_mean(particles: &[Particle], slot: u32, f: impl Fn(&Particle) -> f64) -> f64 {
+fn mass_mean(particles: &[Particle], of: Select, f: impl Fn(&Particle) -> f64) -> f64 {
     let (sum, mass) = (particles.iter())
-        .filter(|p| p.phase == slot)
+        .filter(|p| of.holds(p))
         .fold((0.0, 0.0), |(s, m), p| {
             (s + p.mass as f64 * f(p), m + p.mass as f64)
         });
@@ -126,9 +196,9 @@ fn mass_mean(particles: &[Particle], slot: u32, f: impl Fn(&Particle) -> f64) ->
 
 /// Perimeter of the circle of a material's area (the sum of its particles' volumes m / rho)
 /// over the length of its outline ([`contour::perimeter`]); NaN without particles.
-pub fn circularity(scene: &Scene, particles: &[Particle], slot: u32) -> f64 {
+pub fn circularity(scene: &Scene, particles: &[Particle], of: Select) -> f64 {
     let points: Vec<([f64; 2], f64)> = (particles.iter())
-        .filter(|p| p.phase == slot)
+        .filter(|p| of.holds(p))
         .map(|p| ([p.pos[0] as f64, p.pos[1] as f64], (p.mass / p.rho) as f64))
         .collect();
     let area: f64 = points.iter().map(|p| p.1).sum();
@@ -141,16 +211,16 @@ pub fn circularity(scene: &Scene, particles: &[Particle], slot: u32) -> f64 {
 }
 
 /// An observer's span, or the material's extent in x at t = 0.
-fn span_of(scene: &Scene, slot: u32, span: Option<[f64; 2]>) -> [f64; 2] {
+fn span_of(scene: &Scene, of: Select, span: Option<[f64; 2]>) -> [f64; 2] {
     span.unwrap_or_else(|| {
-        let (lo, hi) = x_extent(&scene.particles, slot);
+        let (lo, hi) = x_extent(&scene.particles, of);
         [lo - 0.5 * scene.dx, hi + 0.5 * scene.dx]
     })
 }
 
 /// Smallest and largest x of a material's particle centres (lo > hi where it has none).
-fn x_extent(particles: &[Particle], slot: u32) -> (f64, f64) {
-    (particles.iter().filter(|p| p.phase == slot))
+fn x_extent(particles: &[Particle], of: Select) -> (f64, f64) {
+    (particles.iter().filter(|p| of.holds(p)))
         .map(|p| p.pos[0] as f64)
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
             (lo.min(x), hi.max(x))
@@ -165,13 +235,11 @@ fn stations(scene: &Scene, [x0, x1]: [f64; 2]) -> impl Iterator<Item = f64> {
 }
 
 /// Fluid particles caught in the other fluid: water or air particles with neighbours within
-/// 1.5 dx but none of their own material among them (an air particle left in the water, or
-/// water inside a bubble).
+/// 1.5 dx but none of their own fluid (any material of it) among them (an air particle left in
+/// the water, or water inside a bubble).
 pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
     let reach = 1.5 * scene.dx as f32;
-    let fluid: Vec<&Particle> = (particles.iter())
-        .filter(|p| p.phase == WATER || p.phase == AIR)
-        .collect();
+    let fluid: Vec<&Particle> = (particles.iter()).filter(|p| is_fluid(p.phase())).collect();
     let cell = |p: &Particle| {
         (
             (p.pos[0] / reach).floor() as i64,
@@ -194,7 +262,7 @@ pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
                     let r2 = r[0] * r[0] + r[1] * r[1];
                     if m != k && r2 < reach * reach {
                         any += 1;
-                        own += (pj.phase == pi.phase) as usize;
+                        own += (pj.phase() == pi.phase()) as usize;
                     }
                 }
             }
@@ -205,13 +273,20 @@ pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
 }
 
 /// Specific discharge through the horizontal line at `y` across `span`, m/s, positive up: the
-/// mean over stations dx apart of the water layer's vertical velocity, which inside a saturated
-/// soil is the superficial u = q + v_s, less the soil's (NaN where neither is near).
-pub fn darcy_flux(scene: &Scene, particles: &[Particle], soil: u32, y: f64, span: [f64; 2]) -> f64 {
+/// mean over stations dx apart of the water layer's vertical velocity (every water), which
+/// inside a saturated soil is the superficial u = q + v_s, less the soil's (NaN where neither
+/// is near).
+pub fn darcy_flux(
+    scene: &Scene,
+    particles: &[Particle],
+    soil: Select,
+    y: f64,
+    span: [f64; 2],
+) -> f64 {
     let (mut sum, mut n) = (0.0, 0);
     for x in stations(scene, span) {
-        let u = probe(scene, particles, Some(WATER), Quantity::Vy, [x, y]);
-        let v = probe(scene, particles, Some(soil), Quantity::Vy, [x, y]);
+        let u = probe(scene, particles, Select::Phase(WATER), Quantity::Vy, [x, y]);
+        let v = probe(scene, particles, soil, Quantity::Vy, [x, y]);
         if u.is_finite() && v.is_finite() {
             sum += u - v;
             n += 1;
@@ -221,14 +296,22 @@ pub fn darcy_flux(scene: &Scene, particles: &[Particle], soil: u32, y: f64, span
 }
 
 /// Mean hydraulic gradient between the heights `[y0, y1]` across `span`, from the water's
-/// pressures: (h(y0) - h(y1)) / (y1 - y0), h = p / (rho_w |g|) + y, positive for upward flow
-/// (NaN where a line has no water near).
+/// pressures (every water): (h(y0) - h(y1)) / (y1 - y0), h = p / (rho_w |g|) + y, positive for
+/// upward flow (NaN where a line has no water near).
 pub fn gradient(scene: &Scene, particles: &[Particle], [y0, y1]: [f64; 2], span: [f64; 2]) -> f64 {
-    let gamma = scene.material(WATER).map_or(f64::NAN, |w| w.rho0)
+    let gamma = scene.first_of(WATER).map_or(f64::NAN, |w| w.rho0)
         * scene.gravity[0].hypot(scene.gravity[1]);
     let head = |y: f64| {
         let stations: Vec<f64> = stations(scene, span)
-            .map(|x| probe(scene, particles, Some(WATER), Quantity::Pressure, [x, y]))
+            .map(|x| {
+                probe(
+                    scene,
+                    particles,
+                    Select::Phase(WATER),
+                    Quantity::Pressure,
+                    [x, y],
+                )
+            })
             .collect();
         stations.iter().sum::<f64>() / stations.len() as f64 / gamma + y
     };
@@ -237,11 +320,10 @@ pub fn gradient(scene: &Scene, particles: &[Particle], [y0, y1]: [f64; 2], span:
 
 /// Mean rise of a material's surface across `span` since t = 0 (the scene's initial
 /// particles), m, over stations dx apart.
-pub fn heave(scene: &Scene, particles: &[Particle], slot: u32, span: [f64; 2]) -> f64 {
+pub fn heave(scene: &Scene, particles: &[Particle], of: Select, span: [f64; 2]) -> f64 {
     let rises: Vec<f64> = stations(scene, span)
         .map(|x| {
-            surface_height(scene, particles, slot, x)
-                - surface_height(scene, &scene.particles, slot, x)
+            surface_height(scene, particles, of, x) - surface_height(scene, &scene.particles, of, x)
         })
         .collect();
     rises.iter().sum::<f64>() / rises.len() as f64
@@ -249,18 +331,18 @@ pub fn heave(scene: &Scene, particles: &[Particle], slot: u32, span: [f64; 2]) -
 
 /// Top (centre + dx / 2) of the material's highest particle within dx of `x`, or 0 where none
 /// is (the floor, as a profile across a deposit's end reads).
-pub fn surface_height(scene: &Scene, particles: &[Particle], slot: u32, x: f64) -> f64 {
+pub fn surface_height(scene: &Scene, particles: &[Particle], of: Select, x: f64) -> f64 {
     particles
         .iter()
-        .filter(|p| p.phase == slot && (p.pos[0] as f64 - x).abs() <= scene.dx)
+        .filter(|p| of.holds(p) && (p.pos[0] as f64 - x).abs() <= scene.dx)
         .map(|p| p.pos[1] as f64 + 0.5 * scene.dx)
         .fold(0.0, f64::max)
 }
 
 /// Where a deposit's depth falls below `depth` for good, m: the largest x, on a dx / 2 grid
 /// from the first particle of the material, whose surface height is at least `depth`.
-pub fn toe(scene: &Scene, particles: &[Particle], slot: u32, depth: f64) -> f64 {
-    let (lo, hi) = x_extent(particles, slot);
+pub fn toe(scene: &Scene, particles: &[Particle], of: Select, depth: f64) -> f64 {
+    let (lo, hi) = x_extent(particles, of);
     if lo > hi {
         return f64::NAN;
     }
@@ -268,7 +350,7 @@ pub fn toe(scene: &Scene, particles: &[Particle], slot: u32, depth: f64) -> f64 
     let n = ((hi - lo) / step).ceil() as usize;
     (0..=n)
         .map(|k| lo + k as f64 * step)
-        .filter(|&x| surface_height(scene, particles, slot, x) >= depth)
+        .filter(|&x| surface_height(scene, particles, of, x) >= depth)
         .fold(f64::NAN, f64::max)
 }
 
@@ -280,13 +362,13 @@ pub fn block_edge(
     scene: &Scene,
     particles: &[Particle],
     soil: &[Soil],
-    slot: u32,
+    of: Select,
     threshold: f64,
 ) -> f64 {
     let block: Vec<[f64; 2]> = particles
         .iter()
         .zip(soil)
-        .filter(|(p, s)| p.phase == slot && (s.plastic_strain as f64) < threshold)
+        .filter(|(p, s)| of.holds(p) && (s.plastic_strain as f64) < threshold)
         .map(|(p, _)| [p.pos[0] as f64, p.pos[1] as f64])
         .collect();
     let bottom = block.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
@@ -326,10 +408,10 @@ fn speed2(p: &Particle) -> f64 {
 
 /// Largest x of the material's particles that have a same-material neighbour within 2h
 /// (isolated spray does not count).
-pub fn front(scene: &Scene, particles: &[Particle], slot: u32) -> f64 {
+pub fn front(scene: &Scene, particles: &[Particle], of: Select) -> f64 {
     let pts: Vec<[f64; 2]> = particles
         .iter()
-        .filter(|p| p.phase == slot)
+        .filter(|p| of.holds(p))
         .map(|p| [p.pos[0] as f64, p.pos[1] as f64])
         .collect();
     let support = 2.0 * scene.h;
@@ -367,16 +449,16 @@ pub fn front(scene: &Scene, particles: &[Particle], slot: u32) -> f64 {
     f64::NAN
 }
 
-/// Shepard-interpolated quantity of the moving particles (of material `slot`, if given) at a
+/// Shepard-interpolated quantity of the moving particles (those `of` selects) at a
 /// point (NaN where none is near).
 pub fn probe(
     scene: &Scene,
     particles: &[Particle],
-    slot: Option<u32>,
+    of: Select,
     q: Quantity,
     point: [f64; 2],
 ) -> f64 {
-    interpolate(scene, particles, slot, point, |_, p| match q {
+    interpolate(scene, particles, of, point, |_, p| match q {
         Quantity::Pressure => p.p as f64,
         Quantity::Density => p.rho as f64,
         Quantity::Vx => p.vel[0] as f64,
@@ -392,7 +474,7 @@ pub fn probe(
 fn interpolate(
     scene: &Scene,
     particles: &[Particle],
-    slot: Option<u32>,
+    of: Select,
     point: [f64; 2],
     value: impl Fn(usize, &Particle) -> f64,
 ) -> f64 {
@@ -401,8 +483,7 @@ fn interpolate(
     let norm = kernel_norm(h, kind);
     let mut sum = 0.0f64;
     let mut weight = 0.0f64;
-    let chosen =
-        |(_, p): &(usize, &Particle)| is_moving(p.phase) && slot.is_none_or(|s| p.phase == s);
+    let chosen = |(_, p): &(usize, &Particle)| of.holds(p);
     for (i, p) in particles.iter().enumerate().filter(chosen) {
         let d = [p.pos[0] - point[0] as f32, p.pos[1] - point[1] as f32];
         let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
@@ -426,19 +507,19 @@ pub fn total_energy(scene: &Scene, particles: &[Particle], records: &[RecordSet]
     particles
         .iter()
         .enumerate()
-        .filter(|(_, p)| is_moving(p.phase))
+        .filter(|(_, p)| is_moving(p.phase()))
         .map(|(i, p)| {
             let m = p.mass as f64;
             let kinetic = 0.5 * m * speed2(p);
             let potential =
                 -m * (scene.gravity[0] * p.pos[0] as f64 + scene.gravity[1] * p.pos[1] as f64);
-            let elastic = match (p.phase, soil) {
+            let elastic = match (p.phase(), soil) {
                 (SOIL, Some(soil)) => {
-                    let mat = &params.materials[SOIL as usize];
+                    let mat = &params.materials[p.material() as usize];
                     m * soil_energy(soil[i].stress, p.rho, mat) as f64
                 }
                 (SOIL, None) => 0.0,
-                _ => scene.material(p.phase).map_or(0.0, |mat| {
+                _ => scene.material(p.material()).map_or(0.0, |mat| {
                     let b = mat.rho0 * mat.c0 * mat.c0 / 7.0;
                     let e = |rho: f64| b * (rho.powi(6) / (6.0 * mat.rho0.powi(7)) + 1.0 / rho);
                     m * (e(p.rho as f64) - e(mat.rho0))

@@ -1,9 +1,9 @@
-//! Derives the uniform [`Params`] block (grid, kernel, materials) from a [`Scene`].
+//! Derives the uniform [`Params`] block (grid, kernel, the material table) from a [`Scene`].
 
 use crate::buffers::Sizes;
 use crate::case::{ConductivityLaw, Scene};
 use crate::kernel::{CELL_REACH, kernel_norm, kernel_w, lattice_sum};
-use crate::state::{Head, MaterialParams, Params, WATER, WORKGROUP};
+use crate::state::{AIR, Head, MAX_MATERIALS, MaterialParams, Params, WATER, WORKGROUP};
 
 /// Grid cells and parameters for a scene: cells of 2h / `CELL_REACH` over the domain.
 pub fn params_for(scene: &Scene) -> Params {
@@ -14,25 +14,32 @@ pub fn params_for(scene: &Scene) -> Params {
     let h = scene.h as f32;
     let norm = kernel_norm(h, scene.kernel.id());
     let w_dx = kernel_w(scene.dx as f32, h, norm, scene.kernel.id());
-    // Empty slots, and the soil fields of fluids, get harmless values so no kernel divides by
-    // zero.
+    // Unused entries, and the soil fields of fluids, get harmless values so no kernel divides
+    // by zero.
     let placeholder = MaterialParams {
         rho0: 1000.0,
         c0: 10.0,
         stiffness: 1000.0 * 10.0 * 10.0 / 7.0,
         bulk: 1.0,
         shear: 1.0,
+        resistivity: 1.0,
         ..Default::default()
     };
-    let mut materials = [placeholder; crate::state::MATERIAL_SLOTS];
+    let mut materials = [placeholder; MAX_MATERIALS];
     // Shifting's sound speed: the slowest fluid's, the one set from the flow (a light fluid's is
     // raised only to match the water's stiffness), so both fluids shift alike.
-    let shift_c0 = (scene.materials.iter().flatten())
-        .filter(|m| m.soil.is_none() && scene.has(m.slot))
+    let shift_c0 = (scene.materials.iter())
+        .filter(|m| m.soil.is_none() && scene.has_material(m.id))
         .map(|m| m.c0)
         .fold(f64::INFINITY, f64::min);
-    for (slot, m) in scene.materials.iter().enumerate() {
-        let Some(m) = m else { continue };
+    let drag = scene.drag_reference();
+    for m in &scene.materials {
+        // The other fluid's rest density (fluids of one kind share theirs).
+        let other = match m.phase {
+            WATER => scene.first_of(AIR),
+            AIR => scene.first_of(WATER),
+            _ => None,
+        };
         let mut mp = MaterialParams {
             rho0: m.rho0 as f32,
             c0: m.c0 as f32,
@@ -47,16 +54,18 @@ pub fn params_for(scene: &Scene) -> Params {
                 0.0
             },
             inv_w_dx: 1.0 / w_dx,
+            other_rho0: other.map_or(0.0, |o| o.rho0 as f32),
+            other_viscosity: other.map_or(0.0, |o| o.viscosity as f32),
             ..placeholder
         };
+        if let Some(reference) = &drag {
+            mp.resistivity = reference.resistivity(m) as f32;
+        }
         if let Some(s) = &m.soil {
             // Drag and buoyancy only where the drag passes run: `continuity` reads `drag_rate`
             // when the drag coefficient is set.
-            let water = scene.material(WATER).filter(|_| scene.drag());
-            if let (Some(seepage), Some(water)) = (s.seepage, water) {
-                let g = scene.gravity[0].hypot(scene.gravity[1]);
-                mp.drag = seepage.drag(water.rho0, g) as f32;
-                mp.buoyancy = seepage.buoyancy(water.rho0) as f32;
+            if let (Some(seepage), Some(reference)) = (s.seepage, &drag) {
+                mp.buoyancy = seepage.buoyancy(reference.rho_w) as f32;
                 if seepage.law == ConductivityLaw::KozenyCarman {
                     mp.kozeny_solid = (1.0 - seepage.porosity) as f32;
                 }
@@ -68,7 +77,7 @@ pub fn params_for(scene: &Scene) -> Params {
             mp.k_c = s.k_c() as f32;
             mp.art_stress = s.artificial_stress as f32;
         }
-        materials[slot] = mp;
+        materials[m.id as usize] = mp;
     }
     Params {
         grid_origin: [scene.domain.min[0] as f32, scene.domain.min[1] as f32],
@@ -93,7 +102,9 @@ pub fn params_for(scene: &Scene) -> Params {
         background_pressure: scene.background_pressure as f32,
         surface_tension: scene.surface_tension as f32,
         interface_repulsion: scene.interface_repulsion as f32,
-        _pad: 0.0,
+        drag: drag.map_or(0.0, |d| d.coefficient as f32),
+        wall_material: scene.wall_material(),
+        _pad: 0,
     }
 }
 

@@ -90,16 +90,11 @@ struct Watch {
 
 impl Watch {
     fn new(scene: &Scene) -> Watch {
-        let c0 = scene
-            .materials
-            .iter()
-            .flatten()
-            .map(|m| m.c0)
-            .fold(0.0, f64::max);
+        let c0 = scene.materials.iter().map(|m| m.c0).fold(0.0, f64::max);
         let mass: f64 = scene
             .particles
             .iter()
-            .filter(|p| !is_wall(p.phase))
+            .filter(|p| !is_wall(p.phase()))
             .map(|p| p.mass as f64)
             .sum();
         Watch {
@@ -118,12 +113,10 @@ impl Watch {
         let (t, step) = (sim.time(), sim.steps()?);
         self.removed = h.removed;
         if let Some((i, what)) = h.problem() {
-            let phase = sim.scene().particles.get(i).map(|p| p.phase).unwrap_or(0);
-            let material = sim
-                .scene()
-                .material(phase)
-                .map(|m| m.name.as_str())
-                .unwrap_or("?");
+            let scene = sim.scene();
+            let material = (scene.particles.get(i))
+                .and_then(|p| scene.material_of(p))
+                .map_or("?", |m| m.name.as_str());
             if h.bad % 8 == BAD_OUTSIDE && !sim.scene().run.remove_leaving {
                 return Ok(Err(Failure {
                     what: format!(

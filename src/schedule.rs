@@ -65,16 +65,16 @@ fn filtered(s: &Scene) -> bool {
     s.run.filter_interval > 0
 }
 fn fluid(s: &Scene) -> bool {
-    s.has(WATER) || s.has(AIR)
+    s.has_phase(WATER) || s.has_phase(AIR)
 }
 fn soil(s: &Scene) -> bool {
-    s.has(SOIL)
+    s.has_phase(SOIL)
 }
 fn drag(s: &Scene) -> bool {
     s.drag()
 }
 fn heads(s: &Scene) -> bool {
-    !s.heads.is_empty() && s.has(WATER)
+    !s.heads.is_empty() && s.has_phase(WATER)
 }
 fn capillary(s: &Scene) -> bool {
     s.has_surface_tension()
@@ -359,7 +359,8 @@ pub fn step_passes(scene: &Scene) -> Vec<&'static PassDef> {
 }
 
 /// Where each group of particles lies: walls first, then the moving particles material by
-/// material in `state::GROUP_ORDER` (soil, then the fluids), as the scene stores them.
+/// material, their phases in `state::GROUP_ORDER` (the soils, then the fluids), as the scene
+/// stores them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Layout {
     pub particles: u32,
@@ -373,7 +374,9 @@ impl Layout {
     /// The layout of a scene's particles over a grid of `cells`.
     pub fn of(scene: &Scene, cells: u32) -> Self {
         let walls = scene.wall_count as u32;
-        let soil = scene.particles.iter().filter(|p| p.phase == SOIL).count() as u32;
+        let soil = (scene.particles.iter())
+            .filter(|p| p.phase() == SOIL)
+            .count() as u32;
         let layout = Layout {
             particles: scene.particles.len() as u32,
             walls,
@@ -382,7 +385,8 @@ impl Layout {
         };
         debug_assert!(scene.particles.iter().enumerate().all(|(i, p)| {
             let i = i as u32;
-            is_wall(p.phase) == (i < walls) && (p.phase == SOIL) == (walls <= i && i < walls + soil)
+            is_wall(p.phase()) == (i < walls)
+                && (p.phase() == SOIL) == (walls <= i && i < walls + soil)
         }));
         layout
     }

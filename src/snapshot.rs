@@ -21,7 +21,7 @@ impl Snapshot {
     /// frame shows.
     pub fn moving(&self) -> Snapshot {
         let keep: Vec<usize> = (0..self.particles.len())
-            .filter(|&i| is_moving(self.particles[i].phase))
+            .filter(|&i| is_moving(self.particles[i].phase()))
             .collect();
         Snapshot {
             particles: keep.iter().map(|&i| self.particles[i]).collect(),
@@ -32,8 +32,8 @@ impl Snapshot {
         }
     }
 
-    /// The output fields: velocity, pressure, density and phase of every particle, then each
-    /// record set's fields.
+    /// The output fields: velocity, pressure, density, phase and material id of every particle,
+    /// then each record set's fields.
     pub fn columns(&self) -> Vec<Column> {
         let ps = &self.particles;
         let scalar = |name, unit, value: fn(&Particle) -> f32| Column {
@@ -53,7 +53,8 @@ impl Snapshot {
             },
             scalar("pressure", "Pa", |p| p.p),
             scalar("density", "kg/m^3", |p| p.rho),
-            scalar("phase", "", |p| p.phase as f32),
+            scalar("phase", "", |p| p.phase() as f32),
+            scalar("material_id", "", |p| p.material() as f32),
         ];
         for set in self.records.iter().filter(|s| s.len() == ps.len()) {
             out.extend(set.columns());

@@ -8,17 +8,21 @@ use bytemuck::{Pod, Zeroable};
 /// Workgroup size of every particle and cell kernel (`WG` in `common.wgsl`).
 pub const WORKGROUP: u32 = 64;
 
-/// Number of material slots on the GPU (water, soil, air).
-pub const MATERIAL_SLOTS: usize = 3;
-/// Material slot of water.
+/// Most materials a scene holds: the size of the material table (`Params::materials`).
+pub const MAX_MATERIALS: usize = 16;
+/// Phases of moving particles: a phase below this moves.
+pub const PHASES: u32 = 3;
+/// Phase of water: weakly compressible.
 pub const WATER: u32 = 0;
-/// Material slot of soil: elasto-plastic, with a full stress tensor in its [`Soil`] record.
+/// Phase of soil: elasto-plastic, with a full stress tensor in its [`Soil`] record.
 pub const SOIL: u32 = 1;
-/// Material slot of air: a light fluid, immiscible with water.
+/// Phase of air: a light fluid, immiscible with water.
 pub const AIR: u32 = 2;
-/// The order in which a scene stores its moving particles, after the walls: material by
-/// material, so that each material, and the fluids (water and air) together, are one range.
-pub const GROUP_ORDER: [u32; MATERIAL_SLOTS] = [SOIL, WATER, AIR];
+/// The order of the phases in which a scene stores its moving particles, after the walls; a
+/// scene's material ids follow it (soils, then waters, then airs), and its particles are
+/// stored material by material, so that each material, each phase and the fluids (water and
+/// air) together are one range.
+pub const GROUP_ORDER: [u32; PHASES as usize] = [SOIL, WATER, AIR];
 /// Phase of a virtual boundary particle on a free-slip wall.
 pub const WALL_FREE_SLIP: u32 = 3;
 /// Phase of a virtual boundary particle on a no-slip wall.
@@ -39,6 +43,30 @@ pub const KERNEL_WENDLAND_C2: u32 = 1;
 /// takes part in nothing.
 pub const REMOVED: u32 = 5;
 
+/// A particle's tag holds its phase in the low `PHASE_BITS` bits and its material id (an index
+/// into the material table) above them; walls and removed particles keep the phase only.
+pub const PHASE_BITS: u32 = 8;
+/// The phase bits of a tag.
+pub const PHASE_MASK: u32 = (1 << PHASE_BITS) - 1;
+
+/// The phase of a tag.
+#[inline(always)]
+pub fn phase_of(tag: u32) -> u32 {
+    tag & PHASE_MASK
+}
+
+/// The material id of a tag (0 for walls).
+#[inline(always)]
+pub fn material_of(tag: u32) -> u32 {
+    tag >> PHASE_BITS
+}
+
+/// The tag of a particle of `phase` and material `material`.
+#[inline(always)]
+pub fn tag_of(phase: u32, material: u32) -> u32 {
+    phase | (material << PHASE_BITS)
+}
+
 /// True for virtual boundary (wall) particles.
 #[inline(always)]
 pub fn is_wall(phase: u32) -> bool {
@@ -54,7 +82,7 @@ pub fn is_fluid(phase: u32) -> bool {
 /// True for the particles of a material (not walls, not removed ones).
 #[inline(always)]
 pub fn is_moving(phase: u32) -> bool {
-    phase < MATERIAL_SLOTS as u32
+    phase < PHASES
 }
 
 /// One SPH particle: 32 bytes. Walls use the same record; their `vel`, `rho` and `p` hold the
@@ -67,9 +95,23 @@ pub struct Particle {
     pub rho: f32,
     pub p: f32,
     pub mass: f32,
-    /// Material slot (`WATER`, `SOIL`, `AIR`), wall kind (`WALL_FREE_SLIP`, `WALL_NO_SLIP`) or
-    /// `REMOVED`.
-    pub phase: u32,
+    /// Phase (`WATER`, `SOIL`, `AIR`, a wall's `WALL_FREE_SLIP` or `WALL_NO_SLIP`, or `REMOVED`)
+    /// and material id: [`tag_of`].
+    pub tag: u32,
+}
+
+impl Particle {
+    /// Its phase.
+    #[inline(always)]
+    pub fn phase(&self) -> u32 {
+        phase_of(self.tag)
+    }
+
+    /// Its material id (meaningful for moving particles; a removed one keeps its own).
+    #[inline(always)]
+    pub fn material(&self) -> u32 {
+        material_of(self.tag)
+    }
 }
 
 /// Time derivatives from the momentum pass: acceleration and density rate. 16 bytes. Walls
@@ -114,7 +156,7 @@ pub struct Head {
     pub _pad: f32,
 }
 
-/// Constants of one material slot. 80 bytes.
+/// Constants of one material of the table. 80 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialParams {
@@ -147,9 +189,13 @@ pub struct MaterialParams {
     pub damping: f32,
     /// Fluids: dynamic viscosity mu (Pa s) of the laminar viscous term.
     pub viscosity: f32,
-    /// Saturated soil: C = rho_w |g| / k, the Eq. (7) drag per unit volume of the mixture and
-    /// unit superficial velocity of its water (kg/(m^3 s)); 0 for a dry soil and the fluids.
-    pub drag: f32,
+    /// Its factor in the drag of Eq. (7), relative to the scene's `Params::drag`: a soil's
+    /// k_ref / k (k_ref the conductivity of the scene's first saturated soil; 0 for a dry
+    /// soil), a fluid's mu / mu_w (its viscosity over the first water's). A pair of a soil a
+    /// and a fluid b exchanges the drag C R_a R_b = mu_b / K_a per unit volume of the mixture
+    /// and unit superficial velocity, K_a = k_a mu_w / (rho_w |g|) the soil's intrinsic
+    /// permeability.
+    pub resistivity: f32,
     /// Saturated soil: rho_w / rho_s, its buoyancy per unit gravity where water covers it.
     pub buoyancy: f32,
     /// Saturated soil with Kozeny-Carman conductivity: its reference solid fraction 1 - n0
@@ -158,7 +204,11 @@ pub struct MaterialParams {
     /// Fluids: particle shifting's diffusivity over h, A c0 (m/s; 0: off), A the material's
     /// coefficient and c0 the slowest sound speed of the scene's fluids.
     pub shifting: f32,
-    pub _pad: [f32; 2],
+    /// Fluids: the rest density of the other fluid (air's for water, water's for air), by which
+    /// the surface tension force is shared; 0 without one.
+    pub other_rho0: f32,
+    /// Fluids: the other fluid's viscosity, which the pair's harmonic mean takes.
+    pub other_viscosity: f32,
 }
 
 /// Stress state of a soil particle (and, on walls, the stress and velocity extrapolated from
@@ -187,7 +237,7 @@ impl Soil {
     }
 }
 
-/// Uniform parameters of a simulation, written once. 344 bytes.
+/// Uniform parameters of a simulation, written once. 1392 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Params {
@@ -210,7 +260,8 @@ pub struct Params {
     pub n_partials: u32,
     /// Smoothing kernel: `KERNEL_CUBIC_SPLINE` or `KERNEL_WENDLAND_C2`.
     pub kernel: u32,
-    pub materials: [MaterialParams; MATERIAL_SLOTS],
+    /// The material table, by material id (unused entries hold harmless values).
+    pub materials: [MaterialParams; MAX_MATERIALS],
     /// Upper corner of the domain (its lower corner is `grid_origin`).
     pub domain_max: [f32; 2],
     /// Always 0. XORed into the bits of a drifted position so that no shader compiler may
@@ -234,8 +285,16 @@ pub struct Params {
     /// Repulsion epsilon between water and air particles: their pair pressure gains
     /// epsilon (|p_i| + |p_j|) (0: none).
     pub interface_repulsion: f32,
+    /// C = rho_w |g| / k_ref, the drag of Eq. (7) per unit volume of the mixture and unit
+    /// superficial velocity of the first water through the first saturated soil (kg/(m^3 s));
+    /// each pair takes it times its members' `resistivity`. 0 unless the drag passes run.
+    pub drag: f32,
+    /// The material whose equation of state gives the walls' density from their pressure (the
+    /// first water, else the first fluid; a fluid of another equation of state meets a wall at
+    /// its own density of the wall's pressure).
+    pub wall_material: u32,
     /// The WGSL struct's size rounds up to its 8-byte alignment.
-    pub _pad: f32,
+    pub _pad: u32,
 }
 
 /// The range a pass runs over, `start..end` of the particles (or of the cells, for the cell

@@ -42,7 +42,7 @@ fn resting_bubble() -> Scene {
 /// The count and total mass of each fluid's particles.
 fn phase_masses(particles: &[sph3::state::Particle]) -> [(usize, f64); 2] {
     [WATER, AIR].map(|phase| {
-        let of: Vec<_> = particles.iter().filter(|p| p.phase == phase).collect();
+        let of: Vec<_> = particles.iter().filter(|p| p.phase() == phase).collect();
         (of.len(), of.iter().map(|p| p.mass as f64).sum())
     })
 }
@@ -192,7 +192,7 @@ fn stable_to(scene: &Scene, end: f64, check: f64, gpu_end: f64) -> Snapshot {
     let means = |state: &Snapshot| {
         [WATER, AIR].map(|phase| {
             let of: Vec<_> = (state.particles.iter())
-                .filter(|p| p.phase == phase)
+                .filter(|p| p.phase() == phase)
                 .collect();
             let n = of.len() as f64;
             let p = of.iter().map(|p| p.p as f64).sum::<f64>() / n;
@@ -320,14 +320,15 @@ fn caught_particles_are_counted() {
     let nearest = |ps: &[sph3::state::Particle], at: [f32; 2]| {
         let d = |p: &sph3::state::Particle| (p.pos[0] - at[0]).hypot(p.pos[1] - at[1]);
         (0..ps.len())
-            .filter(|&k| ps[k].phase == WATER || ps[k].phase == AIR)
+            .filter(|&k| ps[k].phase() == WATER || ps[k].phase() == AIR)
             .min_by(|&a, &b| d(&ps[a]).total_cmp(&d(&ps[b])))
             .unwrap()
     };
     let (lone, inside) = (nearest(&ps, [0.5, 1.5]), nearest(&ps, [0.5, 0.5]));
-    assert_eq!((ps[lone].phase, ps[inside].phase), (WATER, AIR));
-    ps[lone].phase = AIR;
+    assert_eq!((ps[lone].phase(), ps[inside].phase()), (WATER, AIR));
+    let tag = |phase| scene.first_of(phase).expect("both fluids").tag();
+    ps[lone].tag = tag(AIR);
     assert_eq!(caught_particles(&scene, &ps), 1);
-    ps[inside].phase = WATER;
+    ps[inside].tag = tag(WATER);
     assert_eq!(caught_particles(&scene, &ps), 2);
 }

@@ -165,6 +165,61 @@ fn typos_and_bad_kinds_are_named() {
     assert_mentions(&msg, &["bodies[0]", "exactly one shape"]);
 }
 
+/// Several materials of one kind load, with ids in the order soils, waters, airs (each kind by
+/// name) and each particle tagged with its own; more than the table holds, or fluids of one
+/// kind that are not one fluid, are named.
+#[test]
+fn several_materials_of_a_kind_load_and_their_limits_are_named() {
+    let scene = sph3::load_scene(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/cases/layered_ground.json"
+    ))
+    .unwrap();
+    let names: Vec<(&str, u32)> = (scene.materials.iter())
+        .map(|m| (m.name.as_str(), m.phase))
+        .collect();
+    use sph3::state::{SOIL, WATER};
+    assert_eq!(names, [("dense", SOIL), ("loose", SOIL), ("water", WATER)]);
+    for m in &scene.materials {
+        let n = (scene.particles.iter())
+            .filter(|p| p.tag == m.tag())
+            .count();
+        assert!(n > 1000, "{}: {n} particles", m.name);
+        assert_eq!(scene.material_counts()[&m.name], n);
+    }
+    // Stored material by material, in the order of their ids.
+    let ids: Vec<u32> = (scene.particles[scene.wall_count..].iter())
+        .map(|p| p.material())
+        .collect();
+    assert!(ids.windows(2).all(|w| w[0] <= w[1]));
+
+    let msg = error_after(|v| {
+        for k in 0..16 {
+            v["materials"][format!("water{k:02}")] = v["materials"]["water"].clone();
+        }
+    });
+    assert_mentions(&msg, &["materials", "at most 16 materials", "got 17"]);
+    let msg = error_after(|v| {
+        v["materials"]["brine"] = serde_json::json!({ "kind": "water", "density": 1025.0 });
+    });
+    assert_mentions(
+        &msg,
+        &[
+            "materials.water.density",
+            "one fluid",
+            "`brine`",
+            "1000",
+            "1025",
+        ],
+    );
+    let msg = error_after(|v| {
+        let mut dyed = v["materials"]["water"].clone();
+        dyed["sound_speed"] = serde_json::json!(20.0);
+        v["materials"]["dyed"] = dyed;
+    });
+    assert_mentions(&msg, &["materials.water.sound_speed", "`dyed`", "20"]);
+}
+
 #[test]
 fn bad_soil_parameters_are_named_with_their_values() {
     let soil = |field: &str, value: serde_json::Value| {

@@ -25,7 +25,7 @@ fn random_state(domain_max: Option<[f64; 2]>, kernel: &str) -> (sph3::Scene, Cpu
     let mats = cpu.state.buf.params.materials;
     let (particles, dx) = (&mut cpu.state.buf.particles, scene.dx as f32);
     jitter(particles, dx, &mut common::Lcg(7), |_, p, _| {
-        p.p = eos_pressure(p.rho, &mats[p.phase as usize], 0.0);
+        p.p = eos_pressure(p.rho, &mats[p.material() as usize], 0.0);
     });
     hash_then(&mut cpu, 1e-5, &["wall_state", "momentum", "continuity"]);
     (scene, cpu)
@@ -40,7 +40,7 @@ fn jitter(
     mut more: impl FnMut(usize, &mut Particle, &mut common::Lcg),
 ) {
     for (i, p) in particles.iter_mut().enumerate() {
-        if is_wall(p.phase) {
+        if is_wall(p.phase()) {
             continue;
         }
         p.pos[0] += 0.3 * dx * rng.next();
@@ -430,6 +430,18 @@ fn kick_and_drift_match() {
 /// pool, jittered, with random
 /// velocities and random stresses (some tensile) and artificial stresses, hashed, walls updated.
 fn soil_state() -> (sph3::Scene, CpuBackend) {
+    mixed_state(false)
+}
+
+/// The soil state as layered ground: the column's upper half a second saturated soil (stiffer,
+/// lighter, more permeable, a constant conductivity, another friction angle), and the pore
+/// water a second water material reaching into both soils, so that every pass meets pairs
+/// across two soils, across two waters and of each soil with each water.
+fn layered_state() -> (sph3::Scene, CpuBackend) {
+    mixed_state(true)
+}
+
+fn mixed_state(layered: bool) -> (sph3::Scene, CpuBackend) {
     let scene = common::case_with("granular_collapse", |v| {
         v["particle_spacing"] = serde_json::json!(0.005);
         v["materials"]["rods"]["cohesion"] = serde_json::json!(300.0);
@@ -453,6 +465,26 @@ fn soil_state() -> (sph3::Scene, CpuBackend) {
                 "hydrostatic": true
             }));
         }
+        if layered {
+            v["materials"]["gravel"] = serde_json::json!({
+                "kind": "soil", "porosity": 0.3, "hydraulic_conductivity": 2e-3,
+                "grain_density": 2700.0, "youngs_modulus": 3e6, "poisson_ratio": 0.25,
+                "friction_angle": 35.0, "cohesion": 150.0, "artificial_stress": 0.3,
+                "viscosity_alpha": 0.2
+            });
+            v["materials"]["dyed"] = serde_json::json!({
+                "kind": "water", "density": 1000.0, "delta": 0.05
+            });
+            let bodies = v["bodies"].as_array_mut().unwrap();
+            bodies.insert(
+                0,
+                serde_json::json!({
+                    "material": "gravel", "rectangle": { "min": [0.0, 0.05], "max": [0.2, 0.1] }
+                }),
+            );
+            bodies.last_mut().unwrap()["material"] = serde_json::json!("dyed");
+            bodies.last_mut().unwrap()["rectangle"]["max"] = serde_json::json!([0.08, 0.07]);
+        }
         v["walls"][0]["slip"] = serde_json::json!("free");
         v["walls"].as_array_mut().unwrap().push(serde_json::json!({
             "rectangle": { "min": [0.45, 0.0], "max": [0.47, 0.04] }, "slip": "no_slip"
@@ -470,7 +502,7 @@ fn soil_state() -> (sph3::Scene, CpuBackend) {
     let b = &mut cpu.state.buf;
     let (particles, soil, dx) = (&mut b.particles, &mut b.soil, scene.dx as f32);
     jitter(particles, dx, &mut common::Lcg(11), |i, p, rng| {
-        if p.phase == SOIL {
+        if p.phase() == SOIL {
             let s = &mut soil[i];
             for k in 0..4 {
                 s.stress[k] += 800.0 * rng.next();
@@ -485,7 +517,7 @@ fn soil_state() -> (sph3::Scene, CpuBackend) {
             }
             p.p = s.mean_pressure();
         } else {
-            p.p = eos_pressure(p.rho, &mats[p.phase as usize], 0.0);
+            p.p = eos_pressure(p.rho, &mats[p.material() as usize], 0.0);
         }
     });
     // Some particles left the domain: removed, outside it, at rest, in their slots.
@@ -494,7 +526,7 @@ fn soil_state() -> (sph3::Scene, CpuBackend) {
         .enumerate()
     {
         if k % 97 == 5 {
-            (p.phase, p.pos, p.vel) = (REMOVED, [-0.5, 0.3 + 0.01 * (k % 3) as f32], [0.0; 2]);
+            (p.tag, p.pos, p.vel) = (REMOVED, [-0.5, 0.3 + 0.01 * (k % 3) as f32], [0.0; 2]);
         }
     }
     let then = ["wall_state", "wall_stress", "momentum", "soil_momentum"];
@@ -570,10 +602,11 @@ fn soil_passes_match() {
         if name == "soil_stress" {
             // Elastic states and returns both occurred, and every state set past the apex was
             // cut off to it or below.
-            let m = cpu.state.buf.params.materials[SOIL as usize];
+            let rods = scene.first_of(SOIL).expect("the rods");
+            let m = cpu.state.buf.params.materials[rods.id as usize];
             let apex = m.k_c / m.alpha_phi;
             let soil: Vec<_> = (0..cpu.state.buf.particles.len())
-                .filter(|&i| cpu.state.buf.particles[i].phase == SOIL)
+                .filter(|&i| cpu.state.buf.particles[i].tag == rods.tag())
                 .map(|i| {
                     (
                         i,
@@ -709,7 +742,7 @@ fn bubble_state() -> (sph3::Scene, CpuBackend) {
     let params = cpu.state.buf.params;
     let (particles, dx) = (&mut cpu.state.buf.particles, scene.dx as f32);
     jitter(particles, dx, &mut common::Lcg(13), |_, p, _| {
-        let mat = &params.materials[p.phase as usize];
+        let mat = &params.materials[p.material() as usize];
         p.p = eos_pressure(p.rho, mat, params.background_pressure);
     });
     for (k, p) in cpu.state.buf.particles[scene.wall_count..]
@@ -717,7 +750,7 @@ fn bubble_state() -> (sph3::Scene, CpuBackend) {
         .enumerate()
     {
         if k % 97 == 5 {
-            (p.phase, p.pos, p.vel) = (REMOVED, [-0.05, 0.3 + 0.01 * (k % 3) as f32], [0.0; 2]);
+            (p.tag, p.pos, p.vel) = (REMOVED, [-0.05, 0.3 + 0.01 * (k % 3) as f32], [0.0; 2]);
         }
     }
     hash_then(&mut cpu, 1e-4, &["wall_state", "momentum"]);
@@ -725,15 +758,15 @@ fn bubble_state() -> (sph3::Scene, CpuBackend) {
 }
 
 /// Every pass of the registry, run on both backends through one step (and a health check) of
-/// a mixed soil-water state and of a water-air state with surface tension (between them they
-/// run every pass), each from the state the passes before it left: each buffer its entry point
+/// a mixed soil-water state, of the same as layered ground (two soils, two waters) and of a
+/// water-air state with surface tension (between them they run every pass), each from the state the passes before it left: each buffer its entry point
 /// writes (by naga's reflection) agrees with the twin's, words bit for bit or floats within
 /// 2e-4 of the buffer's scale. A pass added to the registry is compared here without a test of
 /// its own.
 #[test]
 fn every_registry_pass_matches_its_twin() {
     let mut covered = std::collections::HashSet::new();
-    for (scene, cpu) in [soil_state(), bubble_state()] {
+    for (scene, cpu) in [soil_state(), layered_state(), bubble_state()] {
         let Some(adapter) = common::gpu() else {
             return;
         };
@@ -828,6 +861,7 @@ fn every_instruction_set_path_gives_the_same_bits() {
     }
     let states = [
         soil_state(),
+        layered_state(),
         bubble_state(),
         random_state(None, "cubic_spline"),
         random_state(None, "wendland_c2"),

@@ -3,9 +3,9 @@
 
 mod common;
 
-use sph3::observe::{front, total_energy};
+use sph3::observe::{Select, front, total_energy};
 use sph3::reference::aligned_front;
-use sph3::state::{Particle, is_wall};
+use sph3::state::{Particle, WATER, is_wall};
 use sph3::{BackendChoice, Scene, Simulation};
 
 /// Total energy (kinetic + potential + Tait elastic) never grows between samples by more than
@@ -14,7 +14,7 @@ fn assert_energy_never_grows(scene: &Scene, samples: &[(f64, Vec<Particle>)], le
     let mass: f64 = samples[0]
         .1
         .iter()
-        .filter(|p| !is_wall(p.phase))
+        .filter(|p| !is_wall(p.phase()))
         .map(|p| p.mass as f64)
         .sum();
     let tol = 1e-3 * mass * 9.81 * length;
@@ -70,7 +70,7 @@ fn dam_break(backend: BackendChoice, across: f64) -> (Scene, DamRun) {
     let samples = run(&scene, backend, 3.4 * t_scale, 0.0025);
     let fronts = samples
         .iter()
-        .map(|(t, p)| (t / t_scale, front(&scene, p, 0) / A))
+        .map(|(t, p)| (t / t_scale, front(&scene, p, Select::Phase(WATER)) / A))
         .collect();
     (scene, DamRun { fronts, samples })
 }
@@ -83,7 +83,7 @@ fn check_dam_break(scene: &Scene, run: &DamRun) {
         assert_eq!(ps.len(), scene.particles.len());
         let m: f64 = ps.iter().map(|p| p.mass as f64).sum();
         assert_eq!(m, m0, "mass changed at t = {t}");
-        for p in ps.iter().filter(|p| !is_wall(p.phase)) {
+        for p in ps.iter().filter(|p| !is_wall(p.phase())) {
             let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
             assert!(
                 x > d.min[0] && x < d.max[0] && y > d.min[1] && y < d.max[1],
@@ -179,7 +179,7 @@ fn tank(backend: BackendChoice) -> (Scene, TankRun) {
 /// Largest particle pressure error against rho0 g (H - y), as a fraction of rho0 g H.
 fn max_pressure_error(ps: &[Particle]) -> f64 {
     ps.iter()
-        .filter(|p| !is_wall(p.phase))
+        .filter(|p| !is_wall(p.phase()))
         .map(|p| ((p.p as f64 - 1000.0 * 9.81 * (H - p.pos[1] as f64)) / (1000.0 * 9.81 * H)).abs())
         .fold(0.0, f64::max)
 }
@@ -190,7 +190,7 @@ fn check_tank(scene: &Scene, run: &TankRun) {
     let h2 = 2.0 * scene.h;
     // Particle pressures against rho0 g (H - y), in the bulk and within 2h of walls or surface.
     let (mut bulk, mut bulk_n) = (0.0f64, 0usize);
-    for p in last.iter().filter(|p| !is_wall(p.phase)) {
+    for p in last.iter().filter(|p| !is_wall(p.phase())) {
         let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
         let err = ((p.p as f64 - 1000.0 * 9.81 * (H - y)) / rho_g_h).abs();
         if x > h2 && x < 2.0 * H - h2 && y > h2 && y < H - h2 {
@@ -226,11 +226,11 @@ fn check_tank(scene: &Scene, run: &TankRun) {
     let top0 = run.samples[0]
         .1
         .iter()
-        .filter(|p| !is_wall(p.phase))
+        .filter(|p| !is_wall(p.phase()))
         .map(|p| p.pos[1])
         .fold(0.0, f32::max);
     for (t, ps) in &run.samples {
-        for p in ps.iter().filter(|p| !is_wall(p.phase)) {
+        for p in ps.iter().filter(|p| !is_wall(p.phase())) {
             assert!(
                 p.pos[0] > 0.0 && p.pos[0] < 2.0 * H as f32 && p.pos[1] > 0.0,
                 "particle left the tank at t = {t}: {p:?}"
@@ -238,7 +238,7 @@ fn check_tank(scene: &Scene, run: &TankRun) {
         }
         let top = ps
             .iter()
-            .filter(|p| !is_wall(p.phase))
+            .filter(|p| !is_wall(p.phase()))
             .map(|p| p.pos[1])
             .fold(0.0, f32::max);
         assert!(
@@ -251,14 +251,14 @@ fn check_tank(scene: &Scene, run: &TankRun) {
 
 fn kinetic(ps: &[Particle]) -> f64 {
     ps.iter()
-        .filter(|p| !is_wall(p.phase))
+        .filter(|p| !is_wall(p.phase()))
         .map(|p| 0.5 * p.mass as f64 * ((p.vel[0] as f64).powi(2) + (p.vel[1] as f64).powi(2)))
         .sum()
 }
 
 fn max_speed(ps: &[Particle]) -> f64 {
     ps.iter()
-        .filter(|p| !is_wall(p.phase))
+        .filter(|p| !is_wall(p.phase()))
         .map(|p| (p.vel[0] as f64).hypot(p.vel[1] as f64))
         .fold(0.0, f64::max)
 }

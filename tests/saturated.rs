@@ -8,7 +8,7 @@ use sph3::case::{ConductivityLaw, Quantity};
 use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
 use sph3::kernel::{kernel_norm, kernel_w};
-use sph3::observe::{darcy_flux, heave, probe, surface_height};
+use sph3::observe::{Select, darcy_flux, heave, probe, surface_height};
 use sph3::schedule::pass;
 use sph3::state::{Particle, SOIL, Soil, WATER};
 use sph3::{Scene, Simulation};
@@ -86,7 +86,10 @@ fn interior(p: &Particle) -> bool {
 
 fn momentum(ps: &[Particle]) -> [f64; 2] {
     let mut m = [0.0; 2];
-    for p in ps.iter().filter(|p| p.phase == SOIL || p.phase == WATER) {
+    for p in ps
+        .iter()
+        .filter(|p| p.phase() == SOIL || p.phase() == WATER)
+    {
         for (m, v) in m.iter_mut().zip(p.vel) {
             *m += p.mass as f64 * v as f64;
         }
@@ -123,13 +126,15 @@ fn kozeny_carman_drag_follows_the_skeletons_porosity() {
     ] {
         let mut scene = mixture([v0, 0.0]);
         let seepage = {
-            let m = scene.materials[SOIL as usize].as_mut().unwrap();
+            let m = (scene.materials.iter_mut())
+                .find(|m| m.phase == SOIL)
+                .unwrap();
             let s = m.soil.as_mut().unwrap().seepage.as_mut().unwrap();
             s.law = law;
             *s
         };
         let rho = ((1.0 - n) * RHO_S) as f32;
-        for p in scene.particles.iter_mut().filter(|p| p.phase == SOIL) {
+        for p in scene.particles.iter_mut().filter(|p| p.phase() == SOIL) {
             p.mass *= rho / p.rho;
             p.rho = rho;
         }
@@ -158,7 +163,7 @@ fn assert_backward_euler(scene: &Scene, v0: f64, beta_s: f64, beta_w: f64) {
                 if !interior(p) {
                     continue;
                 }
-                let (beta, v_then) = match p.phase {
+                let (beta, v_then) = match p.phase() {
                     SOIL => (beta_s, 0.0),
                     WATER => (beta_w, v0),
                     _ => continue,
@@ -166,7 +171,7 @@ fn assert_backward_euler(scene: &Scene, v0: f64, beta_s: f64, beta_w: f64) {
                 worst_rate = worst_rate.max((rates[k] as f64 / beta - 1.0).abs());
                 // Each phase's share of the relaxed relative velocity, by its drag rate.
                 let dv = v0 * (1.0 - ratio);
-                let expected = match p.phase {
+                let expected = match p.phase() {
                     SOIL => v_then + dv * beta_s / (beta_s + beta_w),
                     _ => v_then - dv * beta_w / (beta_s + beta_w),
                 };
@@ -209,7 +214,7 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
         let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
         x >= reach && x <= width - reach && y >= reach && y <= top - reach
     };
-    let surface0 = surface_height(&scene, &scene.particles, SOIL, 0.2);
+    let surface0 = surface_height(&scene, &scene.particles, Select::Phase(SOIL), 0.2);
     let p_scale = RHO_W * G * water_top;
     common::assert_gpu_window(&scene, 0.02, "submerged layer", p_scale, (G * depth).sqrt());
     for backend in common::validation_backends() {
@@ -227,13 +232,13 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
             )
         };
         let stress: Vec<f64> = (ps.iter().zip(soil))
-            .filter(|(p, _)| p.phase == SOIL && inside(p, depth))
+            .filter(|(p, _)| p.phase() == SOIL && inside(p, depth))
             .map(|(p, s)| {
                 (s.stress[1] as f64 + gamma_b * (depth - p.pos[1] as f64)) / (gamma_b * depth)
             })
             .collect();
         let pore: Vec<f64> = (ps.iter())
-            .filter(|p| p.phase == WATER && inside(p, depth))
+            .filter(|p| p.phase() == WATER && inside(p, depth))
             .map(|p| {
                 let hydrostatic = RHO_W * G * (water_top - p.pos[1] as f64);
                 (p.p as f64 - hydrostatic) / (RHO_W * G * water_top)
@@ -244,9 +249,9 @@ fn submerged_layer_carries_its_buoyant_weight_on_hydrostatic_pore_water() {
         // The case's probe of the skeleton's sigma_yy at 0.15 m depth, from the soil records.
         let syy = observed(&scene, &state, sim.time(), "syy:sand@0.2,0.05").unwrap();
         let probe_err = (syy + gamma_b * (depth - 0.05)) / (gamma_b * depth);
-        let moved = surface_height(&scene, ps, SOIL, 0.2) - surface0;
+        let moved = surface_height(&scene, ps, Select::Phase(SOIL), 0.2) - surface0;
         let top_speed = (ps.iter())
-            .filter(|p| p.phase == SOIL || p.phase == WATER)
+            .filter(|p| p.phase() == SOIL || p.phase() == WATER)
             .map(|p| (p.vel[0] as f64).hypot(p.vel[1] as f64))
             .fold(0.0, f64::max);
         eprintln!(
@@ -294,7 +299,7 @@ fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
     let mut ps = scene.particles.clone();
     let (u, v_s, rise) = (3e-4f32, 1e-4f32, 0.004f32);
     for p in &mut ps {
-        match p.phase {
+        match p.phase() {
             WATER => p.vel[1] = u,
             SOIL => {
                 p.vel[1] = v_s;
@@ -304,8 +309,8 @@ fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
         }
     }
     let span = [0.05, 0.35];
-    let q = darcy_flux(&scene, &ps, SOIL, 0.1, span);
-    let h = heave(&scene, &ps, SOIL, span);
+    let q = darcy_flux(&scene, &ps, Select::Phase(SOIL), 0.1, span);
+    let h = heave(&scene, &ps, Select::Phase(SOIL), span);
     eprintln!(
         "darcy_flux {q:.4e} m/s (u - v_s = {:.4e}), heave {h:.5} m",
         u - v_s
@@ -315,18 +320,21 @@ fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
         "darcy_flux {q}"
     );
     assert!((h - rise as f64).abs() <= 1e-6, "heave {h}");
-    assert_eq!(heave(&scene, &scene.particles, SOIL, span), 0.0);
+    assert_eq!(
+        heave(&scene, &scene.particles, Select::Phase(SOIL), span),
+        0.0
+    );
 }
 
 /// The speed scale of the pressure waves a head sets going: g level / c0, the water's particle
 /// speed in a wave that carries rho_w g level.
 fn acoustic_speed(scene: &Scene, level: f64) -> f64 {
-    G * level / scene.material(WATER).unwrap().c0
+    G * level / scene.first_of(WATER).unwrap().c0
 }
 
 /// Piezometric head p / (rho_w g) + y of the water at `point`.
 fn head_at(scene: &Scene, ps: &[Particle], point: [f64; 2]) -> f64 {
-    probe(scene, ps, Some(WATER), Quantity::Pressure, point) / (RHO_W * G) + point[1]
+    probe(scene, ps, Select::Phase(WATER), Quantity::Pressure, point) / (RHO_W * G) + point[1]
 }
 
 /// The drag on the skeleton summed over the soil above `y0`, per metre of depth, N/m (up
@@ -340,20 +348,20 @@ fn drag_on_soil_above(scene: &Scene, ps: &[Particle], y0: f64) -> f64 {
         kernel_w(r, h, norm, kind) as f64
     };
     let vol = |p: &Particle| (p.mass / p.rho) as f64;
-    let layered = |p: &Particle| p.phase == SOIL || p.phase == WATER;
+    let layered = |p: &Particle| p.phase() == SOIL || p.phase() == WATER;
     let own: Vec<f64> = (ps.iter())
         .map(|a| {
-            let same = ps.iter().filter(|b| layered(a) && b.phase == a.phase);
+            let same = ps.iter().filter(|b| layered(a) && b.phase() == a.phase());
             same.map(|b| vol(b) * w(a, b)).sum()
         })
         .collect();
     let c = RHO_W * G / K;
     let mut force = 0.0;
     for (i, a) in ps.iter().enumerate() {
-        if a.phase != SOIL || (a.pos[1] as f64) < y0 {
+        if a.phase() != SOIL || (a.pos[1] as f64) < y0 {
             continue;
         }
-        for (j, b) in ps.iter().enumerate().filter(|(_, b)| b.phase == WATER) {
+        for (j, b) in ps.iter().enumerate().filter(|(_, b)| b.phase() == WATER) {
             let wij = w(a, b);
             if wij > 0.0 {
                 force +=
@@ -425,7 +433,7 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
             base - top,
             100.0 * held,
             heave / scene.dx,
-            sph3::observe::darcy_flux(&scene, ps, SOIL, 0.085, span)
+            sph3::observe::darcy_flux(&scene, ps, Select::Phase(SOIL), 0.085, span)
         );
         assert!((0.45..0.55).contains(&(i / 0.971)), "{backend:?}: i = {i}");
         assert!(

@@ -12,7 +12,7 @@ use sph3::state::{HEALTHY, Particle, WATER, is_wall};
 use sph3::{BackendChoice, Simulation};
 
 fn kinetic_energy(ps: &[Particle]) -> f64 {
-    (ps.iter().filter(|p| p.phase == WATER))
+    (ps.iter().filter(|p| p.phase() == WATER))
         .map(|p| 0.5 * p.mass as f64 * (p.vel[0] as f64).hypot(p.vel[1] as f64).powi(2))
         .sum()
 }
@@ -89,7 +89,7 @@ fn a_lattice_at_rest_does_not_shift() {
     let (width, reach) = (0.2f32, 2.0 * scene.h as f32);
     let largest = |beside_walls: bool| {
         (b.particles.iter().zip(&b.carry))
-            .filter(|(p, _)| p.phase == WATER)
+            .filter(|(p, _)| p.phase() == WATER)
             .filter(|(p, _)| (p.pos[0].min(width - p.pos[0]) < reach) == beside_walls)
             .map(|(_, c)| c.pos[0].hypot(c.pos[1]) / dx)
             .fold(0.0f32, f32::max)
@@ -112,7 +112,7 @@ fn a_disordered_lattice_shifts_toward_order() {
     let displaced = std::cell::RefCell::new(Vec::new());
     let (_, cpu) = shifted_tank(|ps, dx| {
         for p in ps.iter_mut() {
-            let d = if is_wall(p.phase) {
+            let d = if is_wall(p.phase()) {
                 [0.0; 2]
             } else {
                 let mut rng = lcg.borrow_mut();
@@ -126,7 +126,7 @@ fn a_disordered_lattice_shifts_toward_order() {
     let displaced = displaced.into_inner();
     let (mut dot, mut shifts, mut displacements) = (0.0f64, 0.0f64, 0.0f64);
     for ((p, c), d) in b.particles.iter().zip(&b.carry).zip(&displaced) {
-        if p.phase != WATER {
+        if p.phase() != WATER {
             continue;
         }
         let s = [c.pos[0] as f64, c.pos[1] as f64];

@@ -4,7 +4,7 @@
 
 mod common;
 
-use sph3::observe::{block_edge, front, surface_height, toe};
+use sph3::observe::{Select, block_edge, front, surface_height, toe};
 use sph3::reference::{BUI_TOE, SurfaceError, bui_block_edge_angle, bui_stations, surface_error};
 use sph3::state::{Particle, SOIL, Soil};
 use sph3::{BackendChoice, Scene, Simulation};
@@ -62,13 +62,13 @@ fn collapse_scene() -> Scene {
 fn failure_angle(initial: &[Particle], now: &[Particle], dx: f64) -> f64 {
     let fastest = now
         .iter()
-        .filter(|p| p.phase == SOIL)
+        .filter(|p| p.phase() == SOIL)
         .map(speed)
         .fold(0.0, f64::max);
     let mut edge: std::collections::BTreeMap<i64, f64> = Default::default();
     for (p0, p) in initial.iter().zip(now) {
         let y = p0.pos[1] as f64;
-        if p.phase != SOIL || !(0.15 * H0..=0.85 * H0).contains(&y) || speed(p) >= 0.1 * fastest {
+        if p.phase() != SOIL || !(0.15 * H0..=0.85 * H0).contains(&y) || speed(p) >= 0.1 * fastest {
             continue;
         }
         let row = (y / dx).floor() as i64;
@@ -88,7 +88,7 @@ fn failure_angle(initial: &[Particle], now: &[Particle], dx: f64) -> f64 {
 fn surface_profile(ps: &[Particle], dx: f64, to: f64) -> Vec<(f64, f64)> {
     let bins = (to / (2.0 * dx)).floor() as usize;
     let mut top = vec![f64::NAN; bins];
-    for p in ps.iter().filter(|p| p.phase == SOIL) {
+    for p in ps.iter().filter(|p| p.phase() == SOIL) {
         let b = (p.pos[0] as f64 / (2.0 * dx)).floor();
         if b >= 0.0 && (b as usize) < bins {
             let t = &mut top[b as usize];
@@ -110,15 +110,15 @@ fn granular_collapse_fails_at_the_rankine_angle_and_comes_to_rest() {
     let scene = collapse_scene();
     let dx = scene.dx;
     let expected = 45.0 + PHI_DEG / 2.0;
-    let rho = scene.material(SOIL).unwrap().rho0;
+    let rho = scene.first_of(SOIL).unwrap().rho0;
     common::assert_gpu_window(&scene, 0.02, "collapse", rho * G * H0, (G * H0).sqrt());
     for backend in common::validation_backends() {
         let states = run(&scene, backend, &[0.02, 1.0]);
         let (initial, early, last) = (&states[0].0, &states[1].0, &states[2].0);
         let angle = failure_angle(initial, early, dx);
-        let edge_deg = block_edge(&scene, last, &states[2].1, SOIL, 0.01);
+        let edge_deg = block_edge(&scene, last, &states[2].1, Select::Phase(SOIL), 0.01);
         let heights: Vec<f64> = (bui_stations().iter())
-            .map(|&x| surface_height(&scene, last, SOIL, x))
+            .map(|&x| surface_height(&scene, last, Select::Phase(SOIL), x))
             .collect();
         let surface = surface_error(&heights);
         eprintln!(
@@ -127,17 +127,17 @@ fn granular_collapse_fails_at_the_rankine_angle_and_comes_to_rest() {
             bui_block_edge_angle(),
             1e3 * surface.rms,
             1e3 * surface.max,
-            toe(&scene, last, SOIL, 0.005)
+            toe(&scene, last, Select::Phase(SOIL), 0.005)
         );
         assert!(
             (edge_deg - bui_block_edge_angle()).abs() <= 5.0,
             "{backend:?}: block edge at {edge_deg:.1} deg"
         );
-        let back = surface_height(&scene, last, SOIL, 0.0);
-        let runout = front(&scene, last, SOIL);
+        let back = surface_height(&scene, last, Select::Phase(SOIL), 0.0);
+        let runout = front(&scene, last, Select::Phase(SOIL));
         let top_speed = last
             .iter()
-            .filter(|p| p.phase == SOIL)
+            .filter(|p| p.phase() == SOIL)
             .map(speed)
             .fold(0.0, f64::max);
         // The slope between the plateau (80 % of the column height) and the thin toe (10 %).
@@ -242,12 +242,12 @@ fn deposit(scene: &Scene, backend: BackendChoice) -> Deposit {
     let states = run(scene, backend, &[1.0]);
     let (ps, soil) = &states[1];
     let heights: Vec<f64> = (bui_stations().iter())
-        .map(|&x| surface_height(scene, ps, SOIL, x))
+        .map(|&x| surface_height(scene, ps, Select::Phase(SOIL), x))
         .collect();
     Deposit {
         surface: surface_error(&heights),
-        toe: toe(scene, ps, SOIL, 0.005),
-        edge: block_edge(scene, ps, soil, SOIL, 0.01),
+        toe: toe(scene, ps, Select::Phase(SOIL), 0.005),
+        edge: block_edge(scene, ps, soil, Select::Phase(SOIL), 0.01),
     }
 }
 
@@ -261,7 +261,7 @@ fn soil_layer_stays_at_rest_under_its_own_weight() {
         v["particle_spacing"] = serde_json::json!(0.01);
     });
     let (depth, width) = (0.2, 0.4);
-    let rho = scene.material(SOIL).unwrap().rho0;
+    let rho = scene.first_of(SOIL).unwrap().rho0;
     let (dx, reach) = (scene.dx, 2.0 * scene.h);
     common::assert_gpu_window(&scene, 0.05, "layer", rho * G * depth, (G * depth).sqrt());
     for backend in common::validation_backends() {
@@ -272,7 +272,8 @@ fn soil_layer_stays_at_rest_under_its_own_weight() {
         let mut n = 0;
         for (p, s) in ps.iter().zip(soil) {
             let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
-            if p.phase != SOIL || x < reach || x > width - reach || y < reach || y > depth - reach {
+            if p.phase() != SOIL || x < reach || x > width - reach || y < reach || y > depth - reach
+            {
                 continue;
             }
             let err = (s.stress[1] as f64 + rho * G * (depth - y)) / (rho * G * depth);
@@ -283,18 +284,18 @@ fn soil_layer_stays_at_rest_under_its_own_weight() {
         let rms = (sum2 / n as f64).sqrt();
         let top_speed = ps
             .iter()
-            .filter(|p| p.phase == SOIL)
+            .filter(|p| p.phase() == SOIL)
             .map(speed)
             .fold(0.0, f64::max);
         let tension = soil
             .iter()
             .zip(ps)
-            .filter(|(_, p)| p.phase == SOIL)
+            .filter(|(_, p)| p.phase() == SOIL)
             .map(|(s, _)| s.stress[0] + s.stress[1] + s.stress[3])
             .fold(f32::MIN, f32::max);
         let soil_pos: Vec<[f32; 2]> = ps
             .iter()
-            .filter(|p| p.phase == SOIL)
+            .filter(|p| p.phase() == SOIL)
             .map(|p| p.pos)
             .collect();
         let closest = soil_pos
@@ -350,7 +351,7 @@ fn elastic_column_settles_by_rho_g_h2_over_2m() {
         v["smoothing_ratio"] = serde_json::json!(1.5);
     });
     let depth = 0.2;
-    let mat = scene.material(SOIL).unwrap();
+    let mat = scene.first_of(SOIL).unwrap();
     let model = mat.soil.unwrap();
     let m = model.constrained_modulus();
     let p_scale = mat.rho0 * G * depth;
@@ -360,13 +361,13 @@ fn elastic_column_settles_by_rho_g_h2_over_2m() {
         let (start, end) = (&states[0].0, &states[1].0);
         let top = start
             .iter()
-            .filter(|p| p.phase == SOIL)
+            .filter(|p| p.phase() == SOIL)
             .map(|p| p.pos[1])
             .fold(f32::MIN, f32::max);
         let settled: Vec<f64> = start
             .iter()
             .zip(end)
-            .filter(|(p, _)| p.phase == SOIL && p.pos[1] == top && (p.pos[0] - 0.2).abs() < 0.1)
+            .filter(|(p, _)| p.phase() == SOIL && p.pos[1] == top && (p.pos[0] - 0.2).abs() < 0.1)
             .map(|(p0, p)| (p0.pos[1] - p.pos[1]) as f64)
             .collect();
         let mean = settled.iter().sum::<f64>() / settled.len() as f64;

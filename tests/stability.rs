@@ -170,7 +170,7 @@ fn fast_impact_with_the_default_sound_speed_runs_clean() {
     for backend in common::backends() {
         // Default c0 = 10 x the fastest initial velocity: Mach 0.1.
         let scene = impact(None);
-        assert!((scene.materials[0].as_ref().unwrap().c0 - 200.0).abs() < 1e-9);
+        assert!((scene.materials[0].c0 - 200.0).abs() < 1e-9);
         let moving = scene.moving_count();
         let (result, dir) = run(scene, backend, "impact");
         result.unwrap_or_else(|e| panic!("{backend:?}: {e}"));
@@ -197,7 +197,7 @@ fn dam_break_from_a_perturbed_start_runs_clean() {
         let mut scene = dam_break(|v| v["run"]["end_time"] = json!(t_end));
         let dx = scene.dx as f32;
         let mut rng = common::Lcg(11);
-        for p in scene.particles.iter_mut().filter(|p| !is_wall(p.phase)) {
+        for p in scene.particles.iter_mut().filter(|p| !is_wall(p.phase())) {
             p.pos[0] += 0.1 * dx * rng.next();
             p.pos[1] += 0.1 * dx * rng.next();
         }

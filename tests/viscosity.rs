@@ -38,7 +38,7 @@ fn against_laplacian(
 ) -> (f64, f64) {
     let (mut along, mut norm, mut off) = (0.0, 0.0, 0.0);
     for (p, a) in particles.iter().zip(acc) {
-        if p.phase != WATER || !keep(p.pos[0], p.pos[1]) {
+        if p.phase() != WATER || !keep(p.pos[0], p.pos[1]) {
             continue;
         }
         let lap = laplacian(p, nu);
@@ -86,7 +86,11 @@ fn laminar_viscosity_gives_the_laplacian_beside_free_slip_walls() {
         let inner = |x: f32| (band..1.0 - band).contains(&x);
         let (ratio, rms) = against_laplacian(&particles, &acc, nu, |x, y| !(inner(x) && inner(y)));
         let (mut dissipation, mut exact) = (0.0, 0.0);
-        for (p, a) in particles.iter().zip(&acc).filter(|(p, _)| p.phase == WATER) {
+        for (p, a) in particles
+            .iter()
+            .zip(&acc)
+            .filter(|(p, _)| p.phase() == WATER)
+        {
             let (v, lap) = (p.vel.map(|v| v as f64), laplacian(p, nu));
             dissipation += p.mass as f64 * (v[0] * a[0] as f64 + v[1] * a[1] as f64);
             exact += p.mass as f64 * (v[0] * lap[0] + v[1] * lap[1]);
@@ -138,14 +142,14 @@ fn laminar_viscosity_carries_the_shear_stress_across_a_change_of_viscosity() {
     for p in scene
         .particles
         .iter_mut()
-        .filter(|p| p.phase == WATER || p.phase == AIR)
+        .filter(|p| p.phase() == WATER || p.phase() == AIR)
     {
         p.vel = [0.0, p.pos[0] - 0.5];
     }
     let (particles, acc) = viscous_accelerations(&scene);
     let band = |p: &Particle| (0.2..0.8).contains(&p.pos[0]) && (0.35..0.65).contains(&p.pos[1]);
     let force: [f64; 2] = (particles.iter().zip(&acc))
-        .filter(|(p, _)| (p.phase == WATER || p.phase == AIR) && band(p))
+        .filter(|(p, _)| (p.phase() == WATER || p.phase() == AIR) && band(p))
         .fold([0.0; 2], |f, (p, a)| {
             [
                 f[0] + p.mass as f64 * a[0] as f64,
@@ -167,7 +171,7 @@ fn laminar_viscosity_carries_the_shear_stress_across_a_change_of_viscosity() {
 fn a_taylor_green_cell_decays_stably_at_the_viscous_step_limit() {
     let scene = common::taylor_green(0.025, 1000.0, 0.5, 0.0);
     let energy = |ps: &[Particle]| -> f64 {
-        (ps.iter().filter(|p| p.phase == WATER))
+        (ps.iter().filter(|p| p.phase() == WATER))
             .map(|p| 0.5 * p.mass as f64 * (p.vel[0] as f64).hypot(p.vel[1] as f64).powi(2))
             .sum()
     };

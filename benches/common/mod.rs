@@ -29,7 +29,7 @@ pub fn tank_bulk_error(scene: &Scene, ps: &[Particle]) -> f64 {
     let (rho_g_h, h2) = (1000.0 * G * H, 2.0 * scene.h);
     let errs: Vec<f64> = ps
         .iter()
-        .filter(|p| !is_wall(p.phase))
+        .filter(|p| !is_wall(p.phase()))
         .filter(|p| {
             let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
             x > h2 && x < 2.0 * H - h2 && y > h2 && y < H - h2

@@ -1,16 +1,17 @@
 //! The initial particles of a validated case: walls first, then the bodies' particles on the
 //! free lattice sites of their layer (soil and fluids on two, so a saturated soil's pore water
-//! shares its sites), stored material by material in `state::GROUP_ORDER` so that every
-//! material (and the fluids together) is one contiguous range, and the soil's initial records.
+//! shares its sites), stored material by material in the order of their ids (which follows
+//! `state::GROUP_ORDER`) so that every material, every phase and the fluids together are one
+//! contiguous range, and the soil's initial records.
 
 use super::checks::{Check, fail};
 use super::geometry::{Lattice, Region, Taken};
-use super::materials::slot_of;
+use super::materials::id_of;
 use super::scene::Material;
 use super::schema::{CaseFile, InitialStress, MaterialKind};
 use crate::physics::soil::artificial_stress;
 use crate::records::RecordSet;
-use crate::state::{self, GROUP_ORDER, Particle, Soil};
+use crate::state::{Particle, Soil};
 
 /// The particles of a scene and its per-phase record sets.
 pub(super) struct Built {
@@ -65,7 +66,7 @@ pub(super) fn particles(
     dx: f64,
     wall_regions: &[(Region, u32)],
     body_regions: &[Region],
-    materials: &[Option<Material>],
+    materials: &[Material],
     background: f64,
     progress: &mut dyn FnMut(u64),
 ) -> Check<Built> {
@@ -78,30 +79,27 @@ pub(super) fn particles(
     };
     let mut particles = walls(wall_regions, dx, materials, &mut fill)?;
     let wall_count = particles.len();
-    let soil = materials[state::SOIL as usize]
-        .as_ref()
-        .and_then(|m| m.soil);
+    let soil = materials.iter().any(|m| m.soil.is_some());
     let mut stresses = bodies(
         case,
         dx,
         body_regions,
         materials,
         background,
-        soil.is_some(),
+        soil,
         &mut fill,
         &mut particles,
     )?;
 
     // Material by material, each in its order of filling: a stable sort, needed only where
     // bodies of several materials interleave.
-    let rank = |phase: u32| GROUP_ORDER.iter().position(|&g| g == phase);
     let moving = &mut particles[wall_count..];
     if !moving
         .windows(2)
-        .all(|w| rank(w[0].phase) <= rank(w[1].phase))
+        .all(|w| w[0].material() <= w[1].material())
     {
         let mut order: Vec<u32> = (0..moving.len() as u32).collect();
-        order.sort_by_key(|&k| rank(moving[k as usize].phase));
+        order.sort_by_key(|&k| moving[k as usize].material());
         let permuted: Vec<Particle> = order.iter().map(|&k| moving[k as usize]).collect();
         moving.copy_from_slice(&permuted);
         if !stresses.is_empty() {
@@ -112,11 +110,11 @@ pub(super) fn particles(
     // Soil records: the initial stress of soil particles, zero elsewhere (walls fill theirs
     // from the soil as the run starts); none at all in a scene without soil.
     let mut records = Vec::new();
-    if let Some(model) = soil {
+    if soil {
         let mut soil = vec![Soil::default(); particles.len()];
         let moving = particles[wall_count..].iter().zip(&stresses);
         for (record, (p, &stress)) in soil[wall_count..].iter_mut().zip(moving) {
-            if p.phase == state::SOIL {
+            if let Some(model) = materials[p.material() as usize].soil {
                 record.stress = stress;
                 record.art = artificial_stress(stress, p.rho, model.artificial_stress as f32);
             }
@@ -136,14 +134,13 @@ pub(super) fn particles(
 fn walls(
     walls: &[(Region, u32)],
     dx: f64,
-    materials: &[Option<Material>],
+    materials: &[Material],
     fill: &mut Filler,
 ) -> Check<Vec<Particle>> {
-    let wall_rho = materials
-        .iter()
-        .flatten()
+    // The first water, else the first fluid (`Scene::wall_material`), else the first material.
+    let wall_rho = (materials.iter())
         .find(|m| m.kind != MaterialKind::Soil)
-        .or(materials.iter().flatten().next())
+        .or(materials.first())
         .map(|m| m.rho0)
         .unwrap_or(1000.0);
     let mut particles = Vec::new();
@@ -156,7 +153,7 @@ fn walls(
                 rho: wall_rho as f32,
                 p: 0.0,
                 mass: (wall_rho * dx * dx) as f32,
-                phase: *phase,
+                tag: *phase,
             })
         });
         if particles.len() == before {
@@ -173,23 +170,27 @@ fn walls(
 /// below a `hydrostatic` fluid body's level (an air body's under water, from the water's
 /// weight), a soil's (effective) stress as its material's `initial_stress` asks; fluids at
 /// the `background` pressure on top. Returns the initial stress of each (zero for fluids),
-/// where `soil` asks for them.
+/// where `soil` asks for them. A geostatic soil's stress takes the weight of the soil bodies
+/// above its own too (layered ground, [`overburden`]).
 #[allow(clippy::too_many_arguments)]
 fn bodies(
     case: &CaseFile,
     dx: f64,
     body_regions: &[Region],
-    materials: &[Option<Material>],
+    materials: &[Material],
     background: f64,
     soil: bool,
     fill: &mut Filler,
     out: &mut Vec<Particle>,
 ) -> Check<Vec<[f32; 4]>> {
     let mut stresses = Vec::new();
+    // Each soil particle's weight per unit area of its site (kg/m^2: its weight density times
+    // dx) and, for a geostatic one, its body's top and its K0.
+    let mut weights = Vec::new();
     for (b, (body, region)) in case.bodies.iter().zip(body_regions).enumerate() {
         let field = format!("bodies[{b}]");
-        let slot = slot_of(materials, &body.material).expect("checked by body_regions");
-        let mat = materials[slot as usize].as_ref().expect("slot filled");
+        let id = id_of(materials, &body.material).expect("checked by body_regions");
+        let mat = &materials[id as usize];
         if body.hydrostatic && mat.soil.is_some() {
             return fail(
                 format!("{field}.hydrostatic"),
@@ -200,7 +201,7 @@ fn bodies(
         let stiffness = mat.rho0 * mat.c0 * mat.c0 / 7.0;
         // The weight the skeleton carries: a saturated soil in a scene with water is taken as
         // submerged, its effective stress from the buoyant density (1 - n) (rho_s - rho_w).
-        let water = materials[state::WATER as usize].as_ref();
+        let water = materials.iter().find(|m| m.kind == MaterialKind::Water);
         let weight_density = match (mat.soil.and_then(|m| m.seepage), water) {
             (Some(s), Some(w)) => mat.rho0 * (1.0 - s.buoyancy(w.rho0)),
             _ => mat.rho0,
@@ -237,12 +238,14 @@ fn bodies(
             let mut rho = mat.rho0;
             let mut p = if mat.soil.is_some() { 0.0 } else { background };
             let mut stress = [0.0; 4];
+            let mut own_syy = 0.0;
             if let Some(soil) = &mat.soil {
                 let depth = top - pos[1];
                 let syy = match soil.initial_stress {
                     InitialStress::Geostatic => -weight_density * (-case.gravity[1]) * depth,
                     InitialStress::Zero => 0.0,
                 };
+                own_syy = syy;
                 let sxx = soil.k0 * syy;
                 p = -(sxx + syy + sxx) / 3.0;
                 stress = [sxx as f32, syy as f32, 0.0, sxx as f32];
@@ -257,8 +260,19 @@ fn bodies(
                 rho: rho as f32,
                 p: p as f32,
                 mass: (mat.rho0 * dx * dx) as f32,
-                phase: slot,
+                tag: mat.tag(),
             };
+            if let Some(model) = &mat.soil {
+                let geostatic = model.initial_stress == InitialStress::Geostatic;
+                weights.push(Weight {
+                    particle: out.len(),
+                    stress: stresses.len(),
+                    syy: own_syy,
+                    pos,
+                    per_area: weight_density * dx,
+                    below: geostatic.then_some((top, model.k0)),
+                });
+            }
             out.push(particle);
             if soil {
                 stresses.push(stress);
@@ -271,5 +285,55 @@ fn bodies(
             );
         }
     }
+    overburden(&weights, dx, -case.gravity[1], out, &mut stresses);
     Ok(stresses)
+}
+
+/// A soil particle's share in the weight of the ground: see [`overburden`].
+struct Weight {
+    /// Its index among the particles and among the stresses.
+    particle: usize,
+    stress: usize,
+    /// Its sigma_yy from its own body's depth, Pa.
+    syy: f64,
+    pos: [f64; 2],
+    /// Its weight density (buoyant where submerged) times dx, kg/m^2.
+    per_area: f64,
+    /// A geostatic particle's body's top and K0.
+    below: Option<(f64, f64)>,
+}
+
+/// Adds to each geostatic soil particle the weight of the soil above its body's top in its
+/// lattice column, g sum_j w_j (the soil bodies filled above it: layered ground), to its
+/// sigma_yy, K0 times it to sigma_xx and sigma_zz, and its mean to its pressure. A particle
+/// with nothing above its body keeps its stress as its body's depth gave it, to the bit.
+fn overburden(
+    weights: &[Weight],
+    dx: f64,
+    g: f64,
+    particles: &mut [Particle],
+    stresses: &mut [[f32; 4]],
+) {
+    let column = |pos: [f64; 2]| (pos[0] / dx).round() as i64;
+    let mut columns: std::collections::HashMap<i64, Vec<(f64, f64)>> = Default::default();
+    for w in weights {
+        columns
+            .entry(column(w.pos))
+            .or_default()
+            .push((w.pos[1], w.per_area));
+    }
+    for w in weights {
+        let Some((top, k0)) = w.below else { continue };
+        let above: f64 = (columns[&column(w.pos)].iter())
+            .filter(|(y, _)| *y > top)
+            .map(|(_, per_area)| per_area)
+            .sum();
+        if above == 0.0 {
+            continue;
+        }
+        let syy = w.syy - g * above;
+        let sxx = k0 * syy;
+        stresses[w.stress] = [sxx as f32, syy as f32, 0.0, sxx as f32];
+        particles[w.particle].p = (-(sxx + syy + sxx) / 3.0) as f32;
+    }
 }

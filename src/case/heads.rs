@@ -31,7 +31,7 @@ const MAX_HEADS: usize = state::MAX_HEADS as usize;
 
 /// The head boundaries, checked: a water material to hold, regions inside the domain, finite
 /// levels, schedule times increasing from 0.
-pub(super) fn heads(case: &CaseFile, materials: &[Option<Material>]) -> Check<Vec<HeadZone>> {
+pub(super) fn heads(case: &CaseFile, materials: &[Material]) -> Check<Vec<HeadZone>> {
     if case.heads.len() > MAX_HEADS {
         return fail(
             format!("heads[{MAX_HEADS}]"),
@@ -41,7 +41,7 @@ pub(super) fn heads(case: &CaseFile, materials: &[Option<Material>]) -> Check<Ve
     let mut zones: Vec<HeadZone> = Vec::new();
     for (k, spec) in case.heads.iter().enumerate() {
         let field = format!("heads[{k}]");
-        if materials[state::WATER as usize].is_none() {
+        if !materials.iter().any(|m| m.phase == state::WATER) {
             return fail(
                 field,
                 "a head zone holds water: the case has no water material",

@@ -77,7 +77,7 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
     let lattice = Lattice::new(dx);
     let shapes = || walls.iter().map(|w| &w.0).chain(&regions);
     let particles = shapes().map(|r| r.area()).sum::<f64>() / (dx * dx);
-    let soil = materials[SOIL as usize].is_some();
+    let soil = materials.iter().any(|m| m.phase == SOIL);
     let need = memory::build_bytes(
         particles as u64,
         soil,

@@ -8,7 +8,7 @@ use super::checks::{Check, fail, positive};
 use super::geometry::Region;
 use super::scene::{Material, Seepage, SoilModel};
 use super::schema::CaseFile;
-use crate::state::{self, MATERIAL_SLOTS};
+use crate::state::{self, GROUP_ORDER, MAX_MATERIALS};
 
 /// Kind of a material: which physics its particles follow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -17,6 +17,17 @@ pub enum MaterialKind {
     Water,
     Soil,
     Air,
+}
+
+impl MaterialKind {
+    /// The phase of its particles.
+    pub fn phase(self) -> u32 {
+        match self {
+            MaterialKind::Water => state::WATER,
+            MaterialKind::Soil => state::SOIL,
+            MaterialKind::Air => state::AIR,
+        }
+    }
 }
 
 /// A material as written in the case.
@@ -309,21 +320,25 @@ fn soil_model(field: &str, spec: &MaterialSpec) -> Check<SoilModel> {
     })
 }
 
-/// The slot of the material named `name`.
-pub(super) fn slot_of(materials: &[Option<Material>], name: &str) -> Option<u32> {
-    materials
-        .iter()
-        .flatten()
-        .find(|m| m.name == name)
-        .map(|m| m.slot)
+/// The id of the material named `name`.
+pub(super) fn id_of(materials: &[Material], name: &str) -> Option<u32> {
+    materials.iter().find(|m| m.name == name).map(|m| m.id)
 }
 
-/// The materials in their slots, with defaults: a fluid's sound speed 10 sqrt(2 g H) of the
-/// tallest body (or 10x the fastest initial speed), a soil's the P-wave speed of its moduli.
-pub(super) fn materials(
-    case: &CaseFile,
-    body_regions: &[Region],
-) -> Check<[Option<Material>; MATERIAL_SLOTS]> {
+/// The material table, with defaults: a fluid's sound speed 10 sqrt(2 g H) of the tallest body
+/// (or 10x the fastest initial speed), a soil's the P-wave speed of its moduli. Ids follow
+/// `state::GROUP_ORDER` (soils, waters, airs), each kind by name. Fluids of one kind are one
+/// fluid: they share their density, sound speed and viscosities.
+pub(super) fn materials(case: &CaseFile, body_regions: &[Region]) -> Check<Vec<Material>> {
+    if case.materials.len() > MAX_MATERIALS {
+        return fail(
+            "materials",
+            format!(
+                "a scene holds at most {MAX_MATERIALS} materials, got {}",
+                case.materials.len()
+            ),
+        );
+    }
     let g = (case.gravity[0].powi(2) + case.gravity[1].powi(2)).sqrt();
     let tallest = body_regions
         .iter()
@@ -339,24 +354,12 @@ pub(super) fn materials(
         .map(|b| b.velocity[0].hypot(b.velocity[1]))
         .fold(0.0, f64::max);
 
-    let mut materials: [Option<Material>; MATERIAL_SLOTS] = Default::default();
-    for (name, spec) in &case.materials {
+    let mut materials: Vec<Material> = Vec::new();
+    let rank = |kind: MaterialKind| GROUP_ORDER.iter().position(|&g| g == kind.phase());
+    let mut ordered: Vec<_> = case.materials.iter().collect();
+    ordered.sort_by_key(|(_, spec)| rank(spec.kind));
+    for (name, spec) in ordered {
         let field = format!("materials.{name}");
-        let slot = match spec.kind {
-            MaterialKind::Water => state::WATER,
-            MaterialKind::Soil => state::SOIL,
-            MaterialKind::Air => state::AIR,
-        };
-        if let Some(other) = &materials[slot as usize] {
-            return fail(
-                format!("{field}.kind"),
-                format!(
-                    "a scene has one material of each kind; `{}` is already {}",
-                    other.name,
-                    kind_name(spec.kind)
-                ),
-            );
-        }
         let soil = match spec.kind {
             MaterialKind::Soil => Some(soil_model(&field, spec)?),
             _ => {
@@ -439,10 +442,11 @@ pub(super) fn materials(
                 "particle shifting moves fluid particles only: remove it from a soil",
             );
         }
-        materials[slot as usize] = Some(Material {
+        materials.push(Material {
             name: name.clone(),
             kind: spec.kind,
-            slot,
+            id: materials.len() as u32,
+            phase: spec.kind.phase(),
             rho0,
             c0,
             alpha,
@@ -455,13 +459,18 @@ pub(super) fn materials(
     }
     // Air's default sound speed gives it water's stiffness rho0 c0^2, so the two phases
     // compress alike under the pressure they share.
-    if let [Some(water), _, Some(air)] = &mut materials {
-        let spec = &case.materials[&air.name];
-        if spec.sound_speed.is_none() {
-            air.c0 = water.c0 * (water.rho0 / air.rho0).sqrt();
+    let water = (materials.iter()).find(|m| m.kind == MaterialKind::Water);
+    if let Some((rho_w, c_w)) = water.map(|w| (w.rho0, w.c0)) {
+        for air in materials.iter_mut().filter(|m| m.kind == MaterialKind::Air) {
+            if case.materials[&air.name].sound_speed.is_none() {
+                air.c0 = c_w * (rho_w / air.rho0).sqrt();
+            }
         }
     }
-    if let [_, Some(soil), Some(air)] = &materials {
+    one_fluid_per_kind(&materials)?;
+    let soil = materials.iter().find(|m| m.kind == MaterialKind::Soil);
+    let air = materials.iter().find(|m| m.kind == MaterialKind::Air);
+    if let (Some(soil), Some(air)) = (soil, air) {
         return fail(
             format!("materials.{}.kind", air.name),
             format!(
@@ -472,6 +481,40 @@ pub(super) fn materials(
         );
     }
     Ok(materials)
+}
+
+/// Fluids of one kind are one fluid: each shares the first's density, sound speed, viscosity
+/// and artificial viscosity (their pressure is one field and their pairs one kind of pair);
+/// what is their own is their delta-SPH, damping and shifting.
+fn one_fluid_per_kind(materials: &[Material]) -> Check<()> {
+    for m in materials.iter().filter(|m| m.soil.is_none()) {
+        let first = (materials.iter())
+            .find(|f| f.kind == m.kind)
+            .expect("m itself");
+        let shared = [
+            ("density", first.rho0, m.rho0, "kg/m^3"),
+            ("sound_speed", first.c0, m.c0, "m/s"),
+            ("viscosity", first.viscosity, m.viscosity, "Pa s"),
+            ("viscosity_alpha", first.alpha, m.alpha, ""),
+        ];
+        if let Some((name, a, b, unit)) = shared.iter().find(|f| f.1 != f.2) {
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
+            return fail(
+                format!("materials.{}.{name}", m.name),
+                format!(
+                    "{} materials of one scene are one fluid and share `{}`'s {name} \
+                     ({a}{unit}), got {b}{unit}",
+                    kind_name(m.kind),
+                    first.name
+                ),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The fluids' background pressure, Pa: finite and not negative (default 0).
@@ -496,14 +539,15 @@ pub(super) fn interface_repulsion(case: &CaseFile) -> Check<f64> {
 }
 
 /// The surface tension coefficient of the water-air interface, N/m (0 without an entry):
-/// each entry names two fluid materials of the case, of different kinds, once.
-pub(super) fn surface_tension(case: &CaseFile, materials: &[Option<Material>]) -> Check<f64> {
+/// each entry names two fluid materials of the case, of different kinds, once; it acts between
+/// the two fluids, every material of each.
+pub(super) fn surface_tension(case: &CaseFile, materials: &[Material]) -> Check<f64> {
     let mut sigma = None;
     for (k, spec) in case.surface_tension.iter().enumerate() {
         let field = format!("surface_tension[{k}]");
         let mut kinds = [MaterialKind::Water; 2];
         for (m, name) in spec.between.iter().enumerate() {
-            let found = materials.iter().flatten().find(|mat| &mat.name == name);
+            let found = materials.iter().find(|mat| &mat.name == name);
             let Some(mat) = found else {
                 return fail(
                     format!("{field}.between[{m}]"),

@@ -6,7 +6,7 @@ use std::collections::HashSet;
 use serde::Deserialize;
 
 use super::checks::{Check, check_inside, fail};
-use super::materials::slot_of;
+use super::materials::id_of;
 use super::scene::{Material, Observer, Quantity};
 use super::schema::CaseFile;
 use crate::state;
@@ -105,14 +105,14 @@ fn observer_kind_name(kind: ObserverKind) -> &'static str {
 }
 
 /// The observers, each with a column name unique in observables.csv.
-pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Check<Vec<Observer>> {
+pub(super) fn observers(case: &CaseFile, materials: &[Material]) -> Check<Vec<Observer>> {
     let mut observers = Vec::new();
     let mut names = HashSet::new();
     for (o, spec) in case.observers.iter().enumerate() {
         let field = format!("observers[{o}]");
-        let material_slot = |required: bool| -> Check<Option<u32>> {
+        let material_id = |required: bool| -> Check<Option<u32>> {
             match &spec.material {
-                Some(m) => slot_of(materials, m).map(Some).ok_or_else(|| {
+                Some(m) => id_of(materials, m).map(Some).ok_or_else(|| {
                     (
                         format!("{field}.material"),
                         format!("unknown material `{m}`"),
@@ -131,9 +131,9 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
             })
         };
         // The soil an observer reads (`saturated`: one with pore water).
-        let soil_slot = |saturated: bool| -> Check<u32> {
-            let slot = material_slot(true)?.expect("required");
-            let model = materials[slot as usize].as_ref().and_then(|m| m.soil);
+        let soil_id = |saturated: bool| -> Check<u32> {
+            let id = material_id(true)?.expect("required");
+            let model = materials[id as usize].soil;
             let kind = observer_kind_name(spec.kind);
             let name = spec.material.as_deref().unwrap_or_default();
             match model {
@@ -148,7 +148,7 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                          porosity, hydraulic_conductivity and grain_density)"
                     ),
                 ),
-                Some(_) => Ok(slot),
+                Some(_) => Ok(id),
             }
         };
         let span = || -> Check<Option<[f64; 2]>> {
@@ -168,7 +168,7 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
         let obs = match spec.kind {
             ObserverKind::Front => Observer::Front {
                 name: named("front")?,
-                slot: material_slot(true)?.expect("required"),
+                material: material_id(true)?.expect("required"),
                 origin: spec.origin.unwrap_or(0.0),
             },
             ObserverKind::Probe => {
@@ -190,8 +190,8 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                     )
                 })?;
                 let soil_probe = (spec.material.as_ref())
-                    .and_then(|m| slot_of(materials, m))
-                    .is_some_and(|slot| slot == state::SOIL);
+                    .and_then(|m| id_of(materials, m))
+                    .is_some_and(|id| materials[id as usize].phase == state::SOIL);
                 if matches!(quantity, Quantity::Stress(_)) && !soil_probe {
                     return fail(
                         format!("{field}.quantity"),
@@ -207,7 +207,7 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                          <quantity>:<material>@<x>,<y>): remove the name",
                     );
                 }
-                let slot = material_slot(false)?;
+                let material = material_id(false)?;
                 let of = match &spec.material {
                     Some(m) => format!(":{m}"),
                     None => String::new(),
@@ -216,20 +216,20 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                     name: format!("{q}{of}@{},{}", point[0], point[1]),
                     quantity,
                     point,
-                    slot,
+                    material,
                 }
             }
             ObserverKind::KineticEnergy => Observer::KineticEnergy {
                 name: named("kinetic_energy")?,
-                slot: material_slot(false)?,
+                material: material_id(false)?,
             },
             ObserverKind::PotentialEnergy => Observer::PotentialEnergy {
                 name: named("potential_energy")?,
-                slot: material_slot(false)?,
+                material: material_id(false)?,
             },
             ObserverKind::MaxSpeed => Observer::MaxSpeed {
                 name: named("max_speed")?,
-                slot: material_slot(false)?,
+                material: material_id(false)?,
             },
             ObserverKind::SurfaceHeight => {
                 let x = spec.x.ok_or_else(|| {
@@ -246,7 +246,7 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 )?;
                 Observer::SurfaceHeight {
                     name: named("surface_height")?,
-                    slot: material_slot(true)?.expect("required"),
+                    material: material_id(true)?.expect("required"),
                     x,
                 }
             }
@@ -271,13 +271,13 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 }
                 Observer::SurfaceProfile {
                     name: named("surface_profile")?,
-                    slot: material_slot(true)?.expect("required"),
+                    material: material_id(true)?.expect("required"),
                     stations,
                 }
             }
             ObserverKind::BlockEdge => {
-                let slot = material_slot(true)?.expect("required");
-                if slot != state::SOIL {
+                let material = material_id(true)?.expect("required");
+                if materials[material as usize].phase != state::SOIL {
                     return fail(
                         format!("{field}.material"),
                         format!(
@@ -295,12 +295,12 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 }
                 Observer::BlockEdge {
                     name: named("block_edge")?,
-                    slot,
+                    material,
                     threshold,
                 }
             }
             ObserverKind::DarcyFlux => {
-                let slot = soil_slot(true)?;
+                let material = soil_id(true)?;
                 let y = spec.y.ok_or_else(|| {
                     (
                         format!("{field}.y"),
@@ -311,18 +311,18 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 check_inside(&format!("{field}.y"), [x, y], [x, y], &case.domain)?;
                 Observer::DarcyFlux {
                     name: named("darcy_flux")?,
-                    slot,
+                    material,
                     y,
                     span: span()?,
                 }
             }
             ObserverKind::Heave => Observer::Heave {
                 name: named("heave")?,
-                slot: soil_slot(false)?,
+                material: soil_id(false)?,
                 span: span()?,
             },
             ObserverKind::Gradient => {
-                let slot = soil_slot(true)?;
+                let material = soil_id(true)?;
                 let [y0, y1] = spec.between.ok_or_else(|| {
                     (
                         format!("{field}.between"),
@@ -340,7 +340,7 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
                 check_inside(&format!("{field}.between"), [x, y0], [x, y1], &case.domain)?;
                 Observer::Gradient {
                     name: named("gradient")?,
-                    slot,
+                    material,
                     between: [y0, y1],
                     span: span()?,
                 }
@@ -370,15 +370,15 @@ pub(super) fn observers(case: &CaseFile, materials: &[Option<Material>]) -> Chec
             }
             ObserverKind::CentroidY => Observer::CentroidY {
                 name: named("centroid_y")?,
-                slot: material_slot(true)?.expect("required"),
+                material: material_id(true)?.expect("required"),
             },
             ObserverKind::RiseVelocity => Observer::RiseVelocity {
                 name: named("rise_velocity")?,
-                slot: material_slot(true)?.expect("required"),
+                material: material_id(true)?.expect("required"),
             },
             ObserverKind::Circularity => Observer::Circularity {
                 name: named("circularity")?,
-                slot: material_slot(true)?.expect("required"),
+                material: material_id(true)?.expect("required"),
             },
         };
         let misplaced = [

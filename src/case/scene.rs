@@ -1,5 +1,5 @@
-//! A validated scene: materials in their slots, the initial particles (walls first, then the
-//! moving particles grouped by material), run controls and observers.
+//! A validated scene: its material table, the initial particles (walls first, then the moving
+//! particles grouped by material), run controls and observers.
 
 use std::collections::BTreeMap;
 
@@ -7,14 +7,20 @@ use super::geometry::Region;
 use super::schema::{ConductivityLaw, InitialStress, KernelKind, MaterialKind, Rect};
 use crate::records::RecordSet;
 use crate::state::{
-    AIR, MATERIAL_SLOTS, OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, Particle, SOIL, WATER,
+    AIR, OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, Particle, WATER, is_moving, tag_of,
 };
 
+/// A material of the scene: its kind gives its phase, its id is its row in the material table
+/// (`Params::materials`) and, with the phase, each of its particles' tag.
 #[derive(Debug, Clone)]
 pub struct Material {
     pub name: String,
     pub kind: MaterialKind,
-    pub slot: u32,
+    /// Its index in the scene's materials: soils first, then waters, then airs, each kind by
+    /// name.
+    pub id: u32,
+    /// Its kind's phase (`state::SOIL`, `WATER` or `AIR`).
+    pub phase: u32,
     pub rho0: f64,
     /// Sound speed; for soil the P-wave speed sqrt((K + 4G/3) / rho0).
     pub c0: f64,
@@ -27,6 +33,56 @@ pub struct Material {
     pub shifting: f64,
     /// The elasto-plastic model of a soil.
     pub soil: Option<SoilModel>,
+}
+
+impl Material {
+    /// The tag of its particles.
+    pub fn tag(&self) -> u32 {
+        tag_of(self.phase, self.id)
+    }
+
+    /// The viscosity its drag through a soil takes, Pa s: its own, or where it has none (an
+    /// inviscid free flow) its kind's (water 1.0e-3, air 1.8e-5).
+    pub fn pore_viscosity(&self) -> f64 {
+        match (self.viscosity, self.kind) {
+            (mu, _) if mu > 0.0 => mu,
+            (_, MaterialKind::Air) => 1.8e-5,
+            _ => 1.0e-3,
+        }
+    }
+}
+
+/// The drag of Eq. (7) in a scene where soils and water exchange it: one coefficient, of the
+/// first water through the first saturated soil, and each material's factor to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DragReference {
+    /// C = rho_w |g| / k_ref, kg/(m^3 s).
+    pub coefficient: f64,
+    /// The first water's density, kg/m^3.
+    pub rho_w: f64,
+    /// Its viscosity in the pores, Pa s.
+    pub mu_w: f64,
+    /// The first saturated soil's hydraulic conductivity, m/s.
+    pub k_ref: f64,
+    /// |g|, m/s^2.
+    pub g: f64,
+}
+
+impl DragReference {
+    /// A material's factor to the coefficient: a saturated soil's k_ref / k (0 for a dry one),
+    /// a fluid's mu / mu_w, so that a soil a and a fluid b exchange mu_b / K_a, K_a the soil's
+    /// intrinsic permeability.
+    pub fn resistivity(&self, m: &Material) -> f64 {
+        match &m.soil {
+            Some(soil) => soil.seepage.map_or(0.0, |s| self.k_ref / s.conductivity),
+            None => m.pore_viscosity() / self.mu_w,
+        }
+    }
+
+    /// The intrinsic permeability K = k mu_w / (rho_w |g|) of a soil of conductivity k, m^2.
+    pub fn permeability(&self, k: f64) -> f64 {
+        k * self.mu_w / (self.rho_w * self.g)
+    }
 }
 
 /// Drucker-Prager soil (plane strain, fitted to Mohr-Coulomb as Bui et al. 2008 do).
@@ -155,7 +211,7 @@ impl Quantity {
 pub enum Observer {
     Front {
         name: String,
-        slot: u32,
+        material: u32,
         origin: f64,
     },
     Probe {
@@ -163,51 +219,51 @@ pub enum Observer {
         quantity: Quantity,
         point: [f64; 2],
         /// Only this material's particles (all moving particles without one).
-        slot: Option<u32>,
+        material: Option<u32>,
     },
     KineticEnergy {
         name: String,
-        slot: Option<u32>,
+        material: Option<u32>,
     },
     PotentialEnergy {
         name: String,
-        slot: Option<u32>,
+        material: Option<u32>,
     },
     MaxSpeed {
         name: String,
-        slot: Option<u32>,
+        material: Option<u32>,
     },
     SurfaceHeight {
         name: String,
-        slot: u32,
+        material: u32,
         x: f64,
     },
     SurfaceProfile {
         name: String,
-        slot: u32,
+        material: u32,
         stations: Vec<f64>,
     },
     BlockEdge {
         name: String,
-        slot: u32,
+        material: u32,
         threshold: f64,
     },
     DarcyFlux {
         name: String,
-        /// The saturated soil.
-        slot: u32,
+        /// The saturated soil (its material id).
+        material: u32,
         y: f64,
         span: Option<[f64; 2]>,
     },
     Heave {
         name: String,
-        slot: u32,
+        material: u32,
         span: Option<[f64; 2]>,
     },
     Gradient {
         name: String,
-        /// The saturated soil.
-        slot: u32,
+        /// The saturated soil (its material id).
+        material: u32,
         between: [f64; 2],
         span: Option<[f64; 2]>,
     },
@@ -219,15 +275,15 @@ pub enum Observer {
     },
     CentroidY {
         name: String,
-        slot: u32,
+        material: u32,
     },
     RiseVelocity {
         name: String,
-        slot: u32,
+        material: u32,
     },
     Circularity {
         name: String,
-        slot: u32,
+        material: u32,
     },
 }
 
@@ -340,8 +396,8 @@ pub struct Scene {
     pub h: f64,
     pub kernel: KernelKind,
     pub gravity: [f64; 2],
-    /// Materials by slot (`state::WATER`, `SOIL`, `AIR`).
-    pub materials: [Option<Material>; MATERIAL_SLOTS],
+    /// The material table, by id: soils, then waters, then airs.
+    pub materials: Vec<Material>,
     pub particles: Vec<Particle>,
     /// The initial per-phase record sets (soil stress in a scene with soil), one record per
     /// particle.
@@ -369,8 +425,8 @@ impl Scene {
     /// Moving particles of each material, by name.
     pub fn material_counts(&self) -> BTreeMap<String, usize> {
         let mut out = BTreeMap::new();
-        for m in self.materials.iter().flatten() {
-            let n = self.particles.iter().filter(|p| p.phase == m.slot).count();
+        for m in &self.materials {
+            let n = self.particles.iter().filter(|p| p.tag == m.tag()).count();
             out.insert(m.name.clone(), n);
         }
         out
@@ -379,19 +435,14 @@ impl Scene {
     /// Longest possible step: the CFL limit at rest, cfl h / max c0, or the scene's constant
     /// limit (no step exceeds it).
     pub fn rest_dt_bound(&self) -> f64 {
-        let c0 = self
-            .materials
-            .iter()
-            .flatten()
-            .map(|m| m.c0)
-            .fold(0.0, f64::max);
+        let c0 = (self.materials.iter()).map(|m| m.c0).fold(0.0, f64::max);
         (self.run.cfl * self.h / c0.max(1e-30)).min(self.dt_limit())
     }
 
     /// The step limits that are constants of the scene: the viscous one and the capillary
     /// 0.25 sqrt(rho h^3 / (2 pi sigma)) of the lighter fluid (VALIDATION.md section 6).
     pub fn dt_limit(&self) -> f64 {
-        let capillary = match (self.material(WATER), self.material(AIR)) {
+        let capillary = match (self.first_of(WATER), self.first_of(AIR)) {
             (Some(w), Some(a)) if self.surface_tension > 0.0 => {
                 let rho = w.rho0.min(a.rho0);
                 let h3 = self.h.powi(3);
@@ -404,21 +455,18 @@ impl Scene {
 
     /// Whether any of the scene's fluids shifts its particles.
     pub fn shifting(&self) -> bool {
-        self.materials
-            .iter()
-            .flatten()
-            .any(|m| m.shifting > 0.0 && self.has(m.slot))
+        (self.materials.iter()).any(|m| m.shifting > 0.0 && self.has_material(m.id))
     }
 
     /// Whether the scene's water-air interface carries surface tension.
     pub fn has_surface_tension(&self) -> bool {
-        self.surface_tension > 0.0 && self.has(WATER) && self.has(AIR)
+        self.surface_tension > 0.0 && self.has_phase(WATER) && self.has_phase(AIR)
     }
 
     /// The viscous step limit `VISCOUS_DT` h^2 rho0 / mu of the most viscous material (1e30 s
     /// without a viscous one).
     pub fn viscous_dt_limit(&self) -> f64 {
-        (self.materials.iter().flatten())
+        (self.materials.iter())
             .filter(|m| m.viscosity > 0.0)
             .map(|m| VISCOUS_DT * self.h * self.h * m.rho0 / m.viscosity)
             .fold(1e30, f64::min)
@@ -455,20 +503,42 @@ impl Scene {
         open
     }
 
-    /// True when the scene has moving particles of the material in `slot`.
-    pub fn has(&self, slot: u32) -> bool {
+    /// True when the scene has moving particles of `phase` (`state::SOIL`, `WATER`, `AIR`).
+    pub fn has_phase(&self, phase: u32) -> bool {
         self.particles[self.wall_count..]
             .iter()
-            .any(|p| p.phase == slot)
+            .any(|p| p.phase() == phase)
+    }
+
+    /// True when the scene has moving particles of the material `id`.
+    pub fn has_material(&self, id: u32) -> bool {
+        let tag = self.material(id).map(|m| m.tag());
+        (self.particles[self.wall_count..].iter()).any(|p| Some(p.tag) == tag)
     }
 
     /// Whether its soil and water exchange the drag of Eq. (7): a saturated soil (one with
     /// porosity, conductivity and grain density) and water particles.
     pub fn drag(&self) -> bool {
-        let saturated = (self.material(SOIL))
-            .and_then(|m| m.soil)
-            .is_some_and(|s| s.seepage.is_some());
-        saturated && self.has(SOIL) && self.has(WATER)
+        self.drag_reference().is_some()
+    }
+
+    /// The drag's reference where soil and water exchange it: the first saturated soil with
+    /// particles and the first water with particles.
+    pub fn drag_reference(&self) -> Option<DragReference> {
+        let present = |m: &&Material| self.has_material(m.id);
+        let water = (self.materials.iter())
+            .filter(present)
+            .find(|m| m.phase == WATER)?;
+        let soil =
+            (self.materials.iter().filter(present)).find_map(|m| m.soil.and_then(|s| s.seepage))?;
+        let g = self.gravity[0].hypot(self.gravity[1]);
+        Some(DragReference {
+            coefficient: soil.drag(water.rho0, g),
+            rho_w: water.rho0,
+            mu_w: water.pore_viscosity(),
+            k_ref: soil.conductivity,
+            g,
+        })
     }
 
     /// The first time after `t` at which a head schedule changes its rate (a breakpoint), if
@@ -481,9 +551,27 @@ impl Scene {
             .min_by(f64::total_cmp)
     }
 
-    /// The material in a slot, if the scene has it.
-    pub fn material(&self, slot: u32) -> Option<&Material> {
-        self.materials.get(slot as usize).and_then(|m| m.as_ref())
+    /// The material of id `id`, if the scene has it.
+    pub fn material(&self, id: u32) -> Option<&Material> {
+        self.materials.get(id as usize)
+    }
+
+    /// The first material of `phase` the case defines (fluids of one kind share their equation
+    /// of state and viscosity, so any of them speaks for its kind).
+    pub fn first_of(&self, phase: u32) -> Option<&Material> {
+        self.materials.iter().find(|m| m.phase == phase)
+    }
+
+    /// The material of the walls' equation of state (`Params::wall_material`) and mass: the
+    /// first water, else the first fluid, else the first material.
+    pub fn wall_material(&self) -> u32 {
+        (self.first_of(WATER).or(self.first_of(AIR))).map_or(0, |m| m.id)
+    }
+
+    /// The material of a particle, if it is a moving (or removed) one of the scene.
+    pub fn material_of(&self, p: &Particle) -> Option<&Material> {
+        let m = self.material(p.material())?;
+        (is_moving(p.phase()) || p.phase() == crate::state::REMOVED).then_some(m)
     }
 
     /// What in the scene is legal but likely wrong, one line each: a tank or rectangular wall

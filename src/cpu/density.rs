@@ -11,10 +11,10 @@ use crate::kernel::{
     Support, dot, eos_pressure, for_neighbours, hydrostatic_coef, hydrostatic_slope,
     kernel_grad_of, kernel_w, pow5,
 };
-use crate::state::{Control, Params, Particle, SOIL, is_fluid, is_moving, is_wall};
+use crate::state::{Control, Params, Particle, SOIL, is_fluid, is_moving, is_wall, phase_of};
 
-/// Density rate from the kicked velocities (over walls, the own material and, for a fluid, the
-/// other fluid), with hydrostatically corrected delta-SPH diffusion within a material (off
+/// Density rate from the kicked velocities (over walls, the own phase, every material of it,
+/// and, for a fluid, the other fluid), with hydrostatically corrected delta-SPH diffusion within a material (off
 /// between pore-water pairs).
 /// Gathers `view` from the particles first, then runs the lane loop of `continuity_rates`.
 pub fn continuity(s: &mut State) {
@@ -74,14 +74,14 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
     let mut fluid_i = [false; N];
     for q in 0..N {
         let pi = particles[ids[q]];
-        let mat = params.materials[pi.phase as usize];
+        let mat = params.materials[pi.material() as usize];
         pis[q] = pi;
         delta_coef[q] = 2.0 * mat.delta * h * mat.c0;
         // Pore water diffuses through Darcy's law, not delta-SPH.
         let pore_i = drag_rate.len() == particles.len() && drag_rate[ids[q]] > 0.0;
         delta_on[q] = mat.delta > 0.0 && !pore_i;
         hydro_coef[q] = hydrostatic_coef(&mat);
-        fluid_i[q] = is_fluid(pi.phase);
+        fluid_i[q] = is_fluid(pi.phase());
     }
     // Flux and diffusion in separate lanes: two short add chains instead of one long one.
     let mut flux_sum = [[0.0f32; LANES]; N];
@@ -97,24 +97,28 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
             let in_row = (end - k0) as u32;
             let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
             let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
-            let (rho, vol, phase, pore) = (
+            let (rho, vol, tag, pore) = (
                 lanes(&view.rho, k0),
                 lanes(&view.vol, k0),
-                lanes(&view.phase, k0),
+                lanes(&view.tag, k0),
                 lanes(&view.pore, k0),
             );
             for q in 0..N {
                 let pi = pis[q];
+                let phase_i = pi.phase();
                 for l in 0..LANES {
-                    let wall_j = is_wall(phase[l]);
-                    let own = phase[l] == pi.phase;
+                    let phase_j = phase_of(tag[l]);
+                    let wall_j = is_wall(phase_j);
+                    // Its own material, and its own phase (every material of it).
+                    let own = tag[l] == pi.tag;
+                    let same = phase_j == phase_i;
                     let r = [pi.pos[0] - x[l], pi.pos[1] - y[l]];
                     let r2 = dot(r, r);
-                    // Walls, its own material and, for a fluid, the other fluid.
+                    // Walls, its own phase and, for a fluid, the other fluid.
                     let pair = ((l as u32) < in_row)
                         & (r2 < support2)
                         & (r2 != 0.0)
-                        & (wall_j | own | (fluid_i[q] & is_fluid(phase[l])));
+                        & (wall_j | same | (fluid_i[q] & is_fluid(phase_j)));
                     // Masked lanes take r = 2h so nothing below divides by zero.
                     let r2 = if pair { r2 } else { support2 };
                     let rr = r2.sqrt();
@@ -149,7 +153,8 @@ fn filter_due(params: &Params, control: &Control) -> bool {
         && !control.done()
 }
 
-/// The paper's Eq. (5), rho_i = sum m_j W / sum (m_j / rho_j) W over the particle's own material,
+/// The paper's Eq. (5), rho_i = sum m_j W / sum (m_j / rho_j) W over the particle's own material
+/// (its tag),
 /// with each rho_j first carried to r_i along the hydrostatic gradient (rho0 / c0^2) g, so the
 /// one-sided sums next to walls and the surface keep a fluid at rest at rest. Into `rho_scratch`.
 pub fn normalize_density(s: &mut State) {
@@ -167,15 +172,15 @@ pub fn normalize_density(s: &mut State) {
         .enumerate()
         .for_each(|(k, out)| {
             let pi = particles[start + k];
-            if !is_moving(pi.phase) {
+            if !is_moving(pi.phase()) {
                 return;
             }
-            let mat = &params.materials[pi.phase as usize];
+            let mat = &params.materials[pi.material() as usize];
             let mut num = 0.0f32;
             let mut den = 0.0f32;
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = particles[j];
-                if pj.phase != pi.phase {
+                if pj.tag != pi.tag {
                     return;
                 }
                 let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
@@ -205,15 +210,15 @@ pub fn commit_density(s: &mut State) {
         .par_iter_mut()
         .zip(b.rho_scratch[span].par_iter())
         .for_each(|(p, &rho)| {
-            if !is_moving(p.phase) {
+            if !is_moving(p.phase()) {
                 return;
             }
             p.rho = rho;
             // Soil's pressure is its mean stress, not a function of density.
-            if p.phase != SOIL {
+            if p.phase() != SOIL {
                 p.p = eos_pressure(
                     rho,
-                    &params.materials[p.phase as usize],
+                    &params.materials[p.material() as usize],
                     params.background_pressure,
                 );
             }

@@ -9,11 +9,11 @@ use super::lanes::{
     lane_sum, lanes,
 };
 use crate::kernel::{Support, dot, kernel_w_of};
-use crate::state::{MaterialParams, Particle, SOIL, WATER};
+use crate::state::{Params, Particle, SOIL, WATER, phase_of};
 
-/// The partner phase of a drag pair: water for soil, soil for water.
-fn partner(phase: u32) -> Option<u32> {
-    match phase {
+/// The partner phase of a drag pair of a particle's tag: water for soil, soil for water.
+fn partner(tag: u32) -> Option<u32> {
+    match phase_of(tag) {
         SOIL => Some(WATER),
         WATER => Some(SOIL),
         _ => None,
@@ -25,24 +25,25 @@ fn partner(phase: u32) -> Option<u32> {
 const SOLID_MIN: f32 = 0.05;
 const SOLID_MAX: f32 = 0.95;
 
-/// k0 / k(n) of a soil particle, its conductivity's reciprocal relative to the material's (1
-/// for a constant conductivity and for water): (s / s0)^2 (n0 / n)^3 by Kozeny-Carman, s = s0
+/// A particle's resistivity R: its material's factor (`MaterialParams::resistivity`), and for a
+/// soil whose material follows Kozeny-Carman k / k(n) = (s / s0)^2 (n0 / n)^3 times it, s = s0
 /// rho / rho0 its solid fraction, n = 1 - s its porosity. A pair's drag is C times both
 /// members'.
-pub fn resistivity(p: &Particle, soil: &MaterialParams) -> f32 {
-    let s0 = soil.kozeny_solid;
-    if p.phase != SOIL || s0 == 0.0 {
-        return 1.0;
+pub fn resistivity(p: &Particle, params: &Params) -> f32 {
+    let m = &params.materials[p.material() as usize];
+    let s0 = m.kozeny_solid;
+    if s0 == 0.0 {
+        return m.resistivity;
     }
-    let s = (s0 * p.rho / soil.rho0).clamp(SOLID_MIN, SOLID_MAX);
+    let s = (s0 * p.rho / m.rho0).clamp(SOLID_MIN, SOLID_MAX);
     let r = s / s0;
     let q = (1.0 - s0) / (1.0 - s);
-    r * r * q * q * q
+    m.resistivity * (r * r * q * q * q)
 }
 
 /// V_j W_ij of the lanes of the chunk at `k0` (a row ending at `end`) for a particle at `pos`,
-/// the lanes outside the row, the support or `phase` zero: bit for bit the scalar
-/// `volume_weight` of each pair.
+/// the lanes outside the row, the support or `phase` (every material of it) zero: bit for bit
+/// the scalar `volume_weight` of each pair.
 #[inline(always)]
 fn volume_weights<const WENDLAND: bool>(
     view: &CellView,
@@ -54,7 +55,7 @@ fn volume_weights<const WENDLAND: bool>(
     norm: f32,
 ) -> Lanes {
     let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
-    let (vol, ph) = (lanes(&view.vol, k0), lanes(&view.phase, k0));
+    let (vol, ph) = (lanes(&view.vol, k0), lanes(&view.tag, k0).map(phase_of));
     let in_row = (end - k0) as u32;
     let mut out = [0.0f32; LANES];
     for l in 0..LANES {
@@ -67,11 +68,12 @@ fn volume_weights<const WENDLAND: bool>(
     out
 }
 
-/// R_i R_j of the lanes of the chunk at `k0` for a particle of resistivity `res_i`; without
-/// `kozeny` (a constant conductivity) every R is 1 and so is the product, left unread.
+/// R_i R_j of the lanes of the chunk at `k0` for a particle of resistivity `res_i`; where
+/// resistivities do not `vary` (one soil and one water, a constant conductivity) every R is 1
+/// and so is the product, left unread.
 #[inline(always)]
-fn pair_resistivity(view: &CellView, k0: usize, res_i: f32, kozeny: bool) -> Lanes {
-    if !kozeny {
+fn pair_resistivity(view: &CellView, k0: usize, res_i: f32, varies: bool) -> Lanes {
+    if !varies {
         return [1.0; LANES];
     }
     lanes(&view.resistivity, k0).map(|r| res_i * r)
@@ -82,10 +84,10 @@ fn pair_resistivity(view: &CellView, k0: usize, res_i: f32, kozeny: bool) -> Lan
 enum DragLoop {
     /// M_i over i's own layer.
     Own,
-    /// beta_i, from each particle's M (and resistivity, with `kozeny`).
-    Coefficient { kozeny: bool },
-    /// dv_i, from each particle's M and beta (and resistivity, with `kozeny`), at step `dt`.
-    Exchange { dt: f32, kozeny: bool },
+    /// beta_i, from each particle's M (and resistivity, where they `vary`).
+    Coefficient { varies: bool },
+    /// dv_i, from each particle's M and beta (and resistivity, where they `vary`), at step `dt`.
+    Exchange { dt: f32, varies: bool },
 }
 
 impl LaneLoop for DragLoop {
@@ -115,14 +117,13 @@ impl LaneLoop for DragLoop {
         let mut target = [u32::MAX; N];
         let mut inv_own = [0.0f32; N];
         let mut res = [0.0f32; N];
-        let soil = &params.materials[SOIL as usize];
         for q in 0..N {
             pis[q] = particles[ids[q]];
-            res[q] = resistivity(&pis[q], soil);
+            res[q] = resistivity(&pis[q], params);
             inv_own[q] = 1.0 / own.get(ids[q]).copied().unwrap_or(0.0);
             target[q] = match self {
-                DragLoop::Own => partner(pis[q].phase).map(|_| pis[q].phase),
-                _ => partner(pis[q].phase),
+                DragLoop::Own => partner(pis[q].tag).map(|_| pis[q].phase()),
+                _ => partner(pis[q].tag),
             }
             .unwrap_or(u32::MAX);
         }
@@ -149,17 +150,17 @@ impl LaneLoop for DragLoop {
                                 sx[l] += w[l];
                             }
                         }
-                        DragLoop::Coefficient { kozeny } => {
+                        DragLoop::Coefficient { varies } => {
                             let inv_own_j = lanes(&view.inv_own, k0);
-                            let res_j = pair_resistivity(view, k0, res[q], kozeny);
+                            let res_j = pair_resistivity(view, k0, res[q], varies);
                             for l in 0..LANES {
                                 sx[l] += w[l] * inv_own[q].min(inv_own_j[l]) * res_j[l];
                             }
                         }
-                        DragLoop::Exchange { dt, kozeny } => {
+                        DragLoop::Exchange { dt, varies } => {
                             let inv_own_j = lanes(&view.inv_own, k0);
                             let beta_j = lanes(&view.beta, k0);
-                            let res_j = pair_resistivity(view, k0, res[q], kozeny);
+                            let res_j = pair_resistivity(view, k0, res[q], varies);
                             let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
                             for l in 0..LANES {
                                 let vol_w = w[l] * inv_own[q].min(inv_own_j[l]) * res_j[l];
@@ -180,13 +181,20 @@ impl LaneLoop for DragLoop {
     }
 }
 
-/// M_i = sum_j V_j W_ij over each soil and water particle's own layer (itself included).
+/// Whether any particle's resistivity may differ from 1: a material's factor other than 1 or a
+/// Kozeny-Carman conductivity.
+fn resistivities_vary(params: &Params) -> bool {
+    (params.materials.iter()).any(|m| m.resistivity != 1.0 || m.kozeny_solid > 0.0)
+}
+
+/// M_i = sum_j V_j W_ij over each soil and water particle's own layer, every material of its
+/// phase (itself included).
 pub fn own_volume_sum(s: &mut State) {
     if s.buf.control.dt == 0.0 {
         return;
     }
     for (i, [own, _]) in lane_results(s, Fields::Drag, DragLoop::Own) {
-        if partner(s.buf.particles[i].phase).is_some() {
+        if partner(s.buf.particles[i].tag).is_some() {
             s.buf.own_volume[i] = own;
         }
     }
@@ -198,9 +206,9 @@ pub fn drag_coefficient(s: &mut State) {
     if s.buf.control.dt == 0.0 {
         return;
     }
-    let c = s.buf.params.materials[SOIL as usize].drag;
-    let kozeny = s.buf.params.materials[SOIL as usize].kozeny_solid > 0.0;
-    let rates = lane_results(s, Fields::Drag, DragLoop::Coefficient { kozeny });
+    let c = s.buf.params.drag;
+    let varies = resistivities_vary(&s.buf.params);
+    let rates = lane_results(s, Fields::Drag, DragLoop::Coefficient { varies });
     // Every particle of the range gets a rate: zero unless the lane loop gives one.
     let b = &mut s.buf;
     b.drag_rate[b.dispatch.range()].fill(0.0);
@@ -216,9 +224,9 @@ pub fn drag(s: &mut State) {
     if dt == 0.0 {
         return;
     }
-    let c = s.buf.params.materials[SOIL as usize].drag;
-    let kozeny = s.buf.params.materials[SOIL as usize].kozeny_solid > 0.0;
-    let sums = lane_results(s, Fields::Drag, DragLoop::Exchange { dt, kozeny });
+    let c = s.buf.params.drag;
+    let varies = resistivities_vary(&s.buf.params);
+    let sums = lane_results(s, Fields::Drag, DragLoop::Exchange { dt, varies });
     let b = &mut s.buf;
     b.drag_dv[b.dispatch.range()].fill([0.0; 2]);
     for (i, sum) in sums {
@@ -238,7 +246,7 @@ pub fn commit_drag(s: &mut State) {
         .par_iter_mut()
         .zip(b.drag_dv[span].par_iter())
         .for_each(|(p, dv)| {
-            if partner(p.phase).is_some() {
+            if partner(p.tag).is_some() {
                 p.vel[0] += dv[0];
                 p.vel[1] += dv[1];
             }

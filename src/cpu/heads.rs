@@ -21,22 +21,22 @@ pub fn hold_heads(s: &mut State) {
     let (params, control, src) = (&b.params, &b.control, &b.particles);
     let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
     let zones = &b.heads[..params.n_heads as usize];
-    let mat = &params.materials[WATER as usize];
     let g = dot(params.gravity, params.gravity).sqrt();
     let sup = Support::of(params);
     let span = b.dispatch.range();
     let held = simd::par_map(span.clone(), |i| {
         let pi = src[i];
-        if pi.phase != WATER {
+        if pi.phase() != WATER {
             return None;
         }
         let z = zone_of(zones, pi.pos)?;
+        let mat = &params.materials[pi.material() as usize];
         let mut sum_w = 0.0f32;
         for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
             let pj = &src[j];
             let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
             let r2 = dot(r, r);
-            if (pj.phase == WATER || is_wall(pj.phase)) && r2 < sup.support2 {
+            if (pj.phase() == WATER || is_wall(pj.phase())) && r2 < sup.support2 {
                 sum_w += kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel);
             }
         });

@@ -22,7 +22,7 @@ fn particle_bad(params: &Params, i: usize, p: &Particle, soil: &[Soil]) -> u32 {
         BAD_PRESSURE
     } else if (0..2).any(|k| p.pos[k] < params.grid_origin[k] || p.pos[k] > params.domain_max[k]) {
         BAD_OUTSIDE
-    } else if p.phase == SOIL && !soil[i].stress.iter().all(|s| s.is_finite()) {
+    } else if p.phase() == SOIL && !soil[i].stress.iter().all(|s| s.is_finite()) {
         BAD_STRESS
     } else {
         return HEALTHY;
@@ -63,23 +63,23 @@ pub fn health_partial(s: &mut State) {
         let mut lanes = [empty(); WG];
         for (l, lane) in lanes.iter_mut().enumerate() {
             let i = span.start + g * WG + l;
-            if i >= span.end || is_wall(particles[i].phase) {
+            if i >= span.end || is_wall(particles[i].phase()) {
                 continue;
             }
-            if particles[i].phase == REMOVED {
+            if particles[i].phase() == REMOVED {
                 lane.removed = 1;
                 continue;
             }
             let p = &particles[i];
             lane.bad = particle_bad(params, i, p, soil);
             if lane.bad == HEALTHY {
-                let m = &params.materials[p.phase as usize];
+                let m = &params.materials[p.material() as usize];
                 let v2 = dot(p.vel, p.vel);
                 let height = [
                     p.pos[0] - params.grid_origin[0],
                     p.pos[1] - params.grid_origin[1],
                 ];
-                let elastic = if p.phase == SOIL {
+                let elastic = if p.phase() == SOIL {
                     soil_energy(soil[i].stress, p.rho, m)
                 } else {
                     tait_energy(p.rho, m)

@@ -5,7 +5,9 @@ use rayon::prelude::*;
 
 use super::State;
 use crate::kernel::eos_pressure;
-use crate::state::{OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, REMOVED, SOIL, is_moving};
+use crate::state::{
+    OPEN_BOTTOM, OPEN_LEFT, OPEN_RIGHT, OPEN_TOP, PHASE_MASK, REMOVED, SOIL, is_moving,
+};
 
 /// v(n+1/2) = v(n-1/2) + a dt for every moving particle.
 pub fn kick(s: &mut State) {
@@ -19,7 +21,7 @@ pub fn kick(s: &mut State) {
         .par_iter_mut()
         .zip(b.rates[span].par_iter())
         .for_each(|(p, rate)| {
-            if !is_moving(p.phase) {
+            if !is_moving(p.phase()) {
                 return;
             }
             for k in 0..2 {
@@ -32,7 +34,7 @@ pub fn kick(s: &mut State) {
 /// pressure). Both updates are compensated (Fast2Sum): `carry` keeps the part of each step's
 /// displacement and density change that f32 could not take, and adds it to the next, so a slow
 /// quasi-static motion or drainage below the resolution per step still accumulates. A
-/// particle that leaves the domain is removed: phase `REMOVED`, at rest.
+/// particle that leaves the domain is removed: phase `REMOVED` (its material id kept), at rest.
 pub fn drift(s: &mut State) {
     let b = &mut s.buf;
     let dt = b.control.dt;
@@ -48,7 +50,7 @@ pub fn drift(s: &mut State) {
         .zip(b.carry[span].par_iter_mut())
         .enumerate()
         .for_each(|(k, ((p, rate), carry))| {
-            if !is_moving(p.phase) {
+            if !is_moving(p.phase()) {
                 return;
             }
             // The XOR with a runtime zero keeps the GPU twin's compiler from folding the
@@ -71,17 +73,17 @@ pub fn drift(s: &mut State) {
                 | side(p.pos[1] < lo[1], OPEN_BOTTOM)
                 | side(p.pos[1] > hi[1], OPEN_TOP);
             if exits & params.open_sides != 0 {
-                p.phase = REMOVED;
+                p.tag = (p.tag & !PHASE_MASK) | REMOVED;
                 p.vel = [0.0; 2];
                 return;
             }
             add(&mut p.rho, rate.drho * dt, &mut carry.rho);
-            p.p = if p.phase == SOIL {
+            p.p = if p.phase() == SOIL {
                 soil[start + k].mean_pressure()
             } else {
                 eos_pressure(
                     p.rho,
-                    &params.materials[p.phase as usize],
+                    &params.materials[p.material() as usize],
                     params.background_pressure,
                 )
             };

@@ -19,7 +19,7 @@ use crate::kernel::for_neighbour_rows;
 use std::ops::Range;
 
 use crate::kernel::eos_density;
-use crate::state::{AIR, KERNEL_WENDLAND_C2, Params, Particle, Rate, SOIL, is_moving, is_wall};
+use crate::state::{KERNEL_WENDLAND_C2, Params, Particle, Rate, is_moving, is_wall};
 
 /// Width of a lane chunk.
 pub const LANES: usize = 8;
@@ -52,7 +52,7 @@ pub struct CellView {
     /// is min(1 / M_i, 1 / M_j) to the bit, rounding being monotone), and its drag rate beta.
     pub inv_own: Vec<f32>,
     pub beta: Vec<f32>,
-    /// Drag: a soil particle's k0 / k(n) (`drag::resistivity`), 1 for the others.
+    /// Drag: each particle's resistivity (`drag::resistivity`).
     pub resistivity: Vec<f32>,
     /// Momentum in a scene with air: pressure; a wall's density in air at its pressure (the
     /// density an air particle meets it with), p / rho^2 and rho V at it; the others' own.
@@ -60,26 +60,28 @@ pub struct CellView {
     pub rho_air: Vec<f32>,
     pub p_over_rho2_air: Vec<f32>,
     pub mass_air: Vec<f32>,
-    pub phase: Vec<u32>,
+    /// Tags: phase and material (`state::tag_of`).
+    pub tag: Vec<u32>,
 }
 
 /// The fields of a [`CellView`] a pass reads: each pass gathers only what it needs.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Fields {
     /// Momentum: positions, velocities, density, p / rho^2, mass, volume, wall normals and
-    /// phase; with `air` (a scene with air), pressure and what air meets at a wall too.
-    Momentum { air: bool },
-    /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and phase.
+    /// tag; with `air` (a scene with air: the id of an air material, whose equation of state
+    /// every air material shares), pressure and what air meets at a wall too.
+    Momentum { air: Option<u32> },
+    /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and tag.
     Continuity,
     /// The drag passes: positions, velocities, volume, own-layer sum, drag rate, resistivity and
-    /// phase.
+    /// tag.
     Drag,
 }
 
 /// The view's fields over one range of slots.
 struct FieldsMut<'a> {
     f32s: [&'a mut [f32]; 18],
-    phase: &'a mut [u32],
+    tag: &'a mut [u32],
 }
 
 impl<'a> FieldsMut<'a> {
@@ -89,18 +91,9 @@ impl<'a> FieldsMut<'a> {
         for (k, v) in self.f32s.into_iter().enumerate() {
             (lo[k], hi[k]) = v.split_at_mut(mid);
         }
-        let (plo, phi) = self.phase.split_at_mut(mid);
-        let lo = FieldsMut {
-            f32s: lo,
-            phase: plo,
-        };
-        (
-            lo,
-            FieldsMut {
-                f32s: hi,
-                phase: phi,
-            },
-        )
+        let (tlo, thi) = self.tag.split_at_mut(mid);
+        let lo = FieldsMut { f32s: lo, tag: tlo };
+        (lo, FieldsMut { f32s: hi, tag: thi })
     }
 }
 
@@ -162,12 +155,12 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
     for (k, &j) in sorted.iter().enumerate() {
         let p = particles[j as usize];
         (x[k], y[k], vx[k], vy[k], rho[k]) = (p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.rho);
-        out.phase[k] = p.phase;
+        out.tag[k] = p.tag;
         match fields {
             Fields::Momentum { air } => {
                 p_over_rho2[k] = p.p / (p.rho * p.rho);
                 vol[k] = p.mass / p.rho;
-                let wall = is_wall(p.phase);
+                let wall = is_wall(p.phase());
                 // The WGSL loop's rho_j (m_j / rho_j) for a wall, as water meets it.
                 mass[k] = if wall { p.rho * vol[k] } else { p.mass };
                 let normal = if wall {
@@ -176,10 +169,10 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
                     [0.0; 2]
                 };
                 (nx[k], ny[k]) = (normal[0], normal[1]);
-                if air {
+                if let Some(air) = air {
                     pressure[k] = p.p;
                     (rho_air[k], mass_air[k]) = if wall {
-                        let air = &params.materials[AIR as usize];
+                        let air = &params.materials[air as usize];
                         let rho = eos_density(p.p, air, params.background_pressure);
                         (rho, rho * vol[k])
                     } else {
@@ -196,7 +189,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
                     0.0
                 };
                 // Walls are at rest in the continuity equation.
-                if is_wall(p.phase) {
+                if is_wall(p.phase()) {
                     (vx[k], vy[k]) = (0.0, 0.0);
                 }
             }
@@ -204,7 +197,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
                 vol[k] = p.mass / p.rho;
                 let of = |v: &[f32]| v.get(j as usize).copied().unwrap_or(0.0);
                 (inv_own[k], beta[k]) = (1.0 / of(own_volume), of(drag_rate));
-                resistivity[k] = super::drag::resistivity(&p, &params.materials[SOIL as usize]);
+                resistivity[k] = super::drag::resistivity(&p, params);
             }
         }
     }
@@ -215,9 +208,9 @@ impl CellView {
     pub fn gather(&mut self, src: Sources, sorted: &[u32], fields: Fields) {
         let n = sorted.len();
         let len = n + LANES;
-        if self.phase.len() != len {
+        if self.tag.len() != len {
             // Padding: massless particles of unit density, masked by the row bound anyway.
-            self.phase.resize(len, u32::MAX);
+            self.tag.resize(len, u32::MAX);
             for v in [
                 &mut self.x,
                 &mut self.y,
@@ -263,7 +256,7 @@ impl CellView {
                 &mut self.beta[..n],
                 &mut self.resistivity[..n],
             ],
-            phase: &mut self.phase[..n],
+            tag: &mut self.tag[..n],
         };
         gather_range(out, src, sorted, fields);
     }
@@ -458,7 +451,7 @@ pub fn run_lanes<L: LaneLoop>(
             // The group's particles in the span (not removed), and their places in the group.
             let (mut kept, mut at, mut n) = ([0usize; GROUP], [0usize; GROUP], 0);
             for (m, &i) in ids.iter().enumerate() {
-                if span.contains(&i) && is_moving(input.particles[i].phase) {
+                if span.contains(&i) && is_moving(input.particles[i].phase()) {
                     (kept[n], at[n]) = (i, m);
                     n += 1;
                 }

@@ -9,7 +9,7 @@ use super::{State, simd};
 use crate::kernel::{
     Support, dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w, volume_weight,
 };
-use crate::state::{AIR, Params, Particle, SOIL, Soil, WATER, is_moving, is_wall};
+use crate::state::{AIR, Params, Particle, SOIL, Soil, WATER, is_moving, is_wall, phase_of};
 
 /// Exponent n of the artificial stress's f^n, f = W(r) / W(dx) (Bui et al. 2008).
 pub const ART_EXPONENT: f32 = 2.55;
@@ -26,7 +26,7 @@ fn soil_acceleration(
     sorted: &[u32],
 ) -> [f32; 2] {
     let pi = particles[i];
-    let mat = params.materials[SOIL as usize];
+    let mat = params.materials[pi.material() as usize];
     let Support {
         h,
         support2,
@@ -49,8 +49,8 @@ fn soil_acceleration(
             return;
         }
         let pj = particles[j];
-        let wall_j = is_wall(pj.phase);
-        if !wall_j && pj.phase != SOIL {
+        let wall_j = is_wall(pj.phase());
+        if !wall_j && pj.phase() != SOIL {
             return;
         }
         let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
@@ -69,9 +69,16 @@ fn soil_acceleration(
             vj = sj.wall_vel;
             art_j = [0.0; 3];
         }
+        // Two soils meet with the mean of their alpha c0.
+        let coef = if !wall_j && pj.tag != pi.tag {
+            let mj_params = &params.materials[pj.material() as usize];
+            -(0.5 * (mat.alpha * mat.c0 + mj_params.alpha * mj_params.c0)) * h
+        } else {
+            visc_coef
+        };
         // Walls carry the mirrored soil velocity (free-slip: the normal part only).
         let vr = dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], r).min(0.0);
-        let visc = visc_coef * vr / ((r2 + eps) * (0.5 * (pi.rho + rho_j)));
+        let visc = coef * vr / ((r2 + eps) * (0.5 * (pi.rho + rho_j)));
         let rho2_j = rho_j * rho_j;
         let mut t = [
             ti[0] + sj.stress[0] / rho2_j - visc,
@@ -93,15 +100,15 @@ fn soil_acceleration(
 
 /// Gravity and the material's mass-proportional damping (`body_force`).
 fn body_force(params: &Params, pi: &Particle) -> [f32; 2] {
-    let damping = params.materials[pi.phase as usize].damping;
+    let damping = params.materials[pi.material() as usize].damping;
     [
         params.gravity[0] - damping * pi.vel[0],
         params.gravity[1] - damping * pi.vel[1],
     ]
 }
 
-/// A saturated soil's buoyancy, -(rho_w / rho_s) g times its water cover, at most 1 (the WGSL
-/// `soil_buoyancy`).
+/// A saturated soil's buoyancy, -(rho_w / rho_s) g times its water cover (every material of
+/// water and of soil), at most 1 (the WGSL `soil_buoyancy`).
 #[inline(always)]
 fn soil_buoyancy(
     params: &Params,
@@ -115,13 +122,13 @@ fn soil_buoyancy(
     let (mut water, mut own) = (0.0f32, 0.0f32);
     for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
         let pj = &particles[j];
-        if pj.phase == WATER {
+        if pj.phase() == WATER {
             water += volume_weight(pi.pos, pj, &sup, params);
-        } else if pj.phase == SOIL {
+        } else if pj.phase() == SOIL {
             own += volume_weight(pi.pos, pj, &sup, params);
         }
     });
-    let b = params.materials[SOIL as usize].buoyancy * (water / own).min(1.0);
+    let b = params.materials[pi.material() as usize].buoyancy * (water / own).min(1.0);
     [-b * params.gravity[0], -b * params.gravity[1]]
 }
 
@@ -140,12 +147,12 @@ pub fn soil_momentum(s: &mut State) {
         #[inline(always)]
         |i| {
             let pi = &particles[i];
-            is_moving(pi.phase).then(|| {
+            is_moving(pi.phase()).then(|| {
                 let acc =
                     soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted);
                 let g = body_force(params, pi);
                 let mut acc = [acc[0] + g[0], acc[1] + g[1]];
-                if params.materials[SOIL as usize].buoyancy > 0.0 {
+                if params.materials[pi.material() as usize].buoyancy > 0.0 {
                     let b = soil_buoyancy(params, pi, particles, cell_count, cell_start, sorted);
                     acc = [acc[0] + b[0], acc[1] + b[1]];
                 }
@@ -168,11 +175,13 @@ pub fn momentum(s: &mut State) {
     }
     // A scene without air gathers and compiles the loop without air's terms.
     let span = s.buf.dispatch.range();
-    let air = s.buf.particles[span].iter().any(|p| p.phase == AIR);
+    let air = (s.buf.particles[span].iter())
+        .find(|p| p.phase() == AIR)
+        .map(|p| p.material());
     lane_pass(
         s,
         Fields::Momentum { air },
-        FluidMomentum { air },
+        FluidMomentum { air: air.is_some() },
         |rate, acc| rate.acc = acc,
     );
 }
@@ -222,6 +231,7 @@ struct Chunk {
     vx: [f32; LANES],
     vy: [f32; LANES],
     vol: [f32; LANES],
+    /// The candidates' phases.
     phase: [u32; LANES],
     nx: [f32; LANES],
     ny: [f32; LANES],
@@ -244,6 +254,7 @@ fn central(v: [f32; 2], r: [f32; 2], r2: f32, eps: f32) -> [f32; 2] {
 #[derive(Clone, Copy, Default)]
 struct Owner {
     pi: Particle,
+    phase: u32,
     air: bool,
     visc_coef: f32,
     lam_coef: f32,
@@ -280,7 +291,7 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
         let r = [pi.pos[0] - c.x[l], pi.pos[1] - c.y[l]];
         let r2 = dot(r, r);
         let wall_j = is_wall(c.phase[l]);
-        let same = wall_j | (c.phase[l] == pi.phase);
+        let same = wall_j | (c.phase[l] == o.phase);
         let other = CROSS & (c.phase[l] == o.other);
         let pair = ((l as u32) < c.in_row) & (r2 < support2) & (r2 != 0.0);
         // Masked lanes take r = 2h so nothing below divides by zero.
@@ -352,13 +363,14 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
     let mut owners = [Owner::default(); N];
     for q in 0..N {
         let pi = particles[ids[q]];
-        let mat = params.materials[pi.phase as usize];
-        let other = WATER + AIR - pi.phase;
-        let mu_j = params.materials[other as usize].viscosity;
+        let mat = params.materials[pi.material() as usize];
+        let other = WATER + AIR - pi.phase();
+        let mu_j = mat.other_viscosity;
         let mu_sum = mat.viscosity + mu_j;
         owners[q] = Owner {
             pi,
-            air: pi.phase == AIR,
+            phase: pi.phase(),
+            air: pi.phase() == AIR,
             visc_coef: 2.0 * (-mat.alpha * mat.c0 * sup.h),
             lam_coef: 2.0 * mat.viscosity / pi.rho,
             p_over_rho2: pi.p / (pi.rho * pi.rho),
@@ -402,7 +414,7 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
                 vx: lanes(&view.vx, k0),
                 vy: lanes(&view.vy, k0),
                 vol: lanes(&view.vol, k0),
-                phase: lanes(&view.phase, k0),
+                phase: lanes(&view.tag, k0).map(phase_of),
                 nx: lanes(&view.nx, k0),
                 ny: lanes(&view.ny, k0),
                 water,

@@ -32,10 +32,10 @@ pub fn shift(s: &mut State) {
         #[inline(always)]
         |i| {
             let pi = src[i];
-            if !is_fluid(pi.phase) {
+            if !is_fluid(pi.phase()) {
                 return None;
             }
-            let mat = &params.materials[pi.phase as usize];
+            let mat = &params.materials[pi.material() as usize];
             if mat.shifting == 0.0 {
                 return None;
             }
@@ -43,8 +43,8 @@ pub fn shift(s: &mut State) {
             let (mut div_r, mut beside_other) = (0.0f32, false);
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
-                let wall_j = is_wall(pj.phase);
-                if j == i || !(wall_j || is_fluid(pj.phase)) {
+                let wall_j = is_wall(pj.phase());
+                if j == i || !(wall_j || is_fluid(pj.phase())) {
                     return;
                 }
                 let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
@@ -61,7 +61,7 @@ pub fn shift(s: &mut State) {
                 let c = 1.0 + CLUMP_R * f2 * f2;
                 grad_c = [grad_c[0] + c * gw[0], grad_c[1] + c * gw[1]];
                 div_r -= g * r2;
-                if pj.phase == pi.phase {
+                if pj.phase() == pi.phase() {
                     let d = pj.mass / pj.rho * (pj.rho - pi.rho);
                     grad_rho = [grad_rho[0] + d * gw[0], grad_rho[1] + d * gw[1]];
                 } else if !wall_j {

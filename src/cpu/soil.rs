@@ -15,7 +15,6 @@ pub fn soil_stress(s: &mut State) {
     }
     let (params, particles, read) = (&buf.params, &buf.particles, &buf.soil);
     let (cell_start, cell_count, sorted) = (&buf.cell_start, &buf.cell_count, &buf.sorted);
-    let m = params.materials[SOIL as usize];
     let Support {
         support2,
         inv_h,
@@ -28,9 +27,12 @@ pub fn soil_stress(s: &mut State) {
         #[inline(always)]
         |i| {
             let pi = particles[i];
-            if !is_moving(pi.phase) {
+            if !is_moving(pi.phase()) {
                 return None;
             }
+            // Its own material's model; the velocity gradient over every soil material (a
+            // bonded interface).
+            let m = params.materials[pi.material() as usize];
             let mut l = [0.0f32; 4];
             let mut b = [0.0f32; 4];
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
@@ -38,9 +40,9 @@ pub fn soil_stress(s: &mut State) {
                     return;
                 }
                 let pj = particles[j];
-                let vj = if is_wall(pj.phase) {
+                let vj = if is_wall(pj.phase()) {
                     read[j].wall_vel
-                } else if pj.phase == SOIL {
+                } else if pj.phase() == SOIL {
                     pj.vel
                 } else {
                     return;

@@ -3,7 +3,7 @@
 
 use super::{State, simd};
 use crate::kernel::{Support, dot, for_neighbours, kernel_grad};
-use crate::state::{AIR, WATER, is_fluid};
+use crate::state::{is_fluid, phase_of};
 
 /// A colour gradient below `NORMAL_MIN / h` gives no normal (the WGSL `NORMAL_MIN`).
 pub const NORMAL_MIN: f32 = 0.1;
@@ -11,6 +11,7 @@ pub const NORMAL_MIN: f32 = 0.1;
 pub const DET_MIN: f32 = 0.01;
 
 fn other_fluid(a: u32, b: u32) -> bool {
+    let (a, b) = (phase_of(a), phase_of(b));
     a != b && is_fluid(a) && is_fluid(b)
 }
 
@@ -30,14 +31,14 @@ pub fn colour_gradient(s: &mut State) {
         #[inline(always)]
         |i| {
             let pi = src[i];
-            if !is_fluid(pi.phase) {
+            if !is_fluid(pi.phase()) {
                 return None;
             }
             let vol_i = pi.mass / pi.rho;
             let mut grad = [0.0f32; 2];
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
-                if !other_fluid(pi.phase, pj.phase) {
+                if !other_fluid(pi.tag, pj.tag) {
                     return;
                 }
                 let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
@@ -79,7 +80,7 @@ pub fn surface_tension(s: &mut State) {
         #[inline(always)]
         |i| {
             let pi = src[i];
-            if !is_fluid(pi.phase) {
+            if !is_fluid(pi.phase()) {
                 return None;
             }
             let gi = colour[i];
@@ -92,7 +93,7 @@ pub fn surface_tension(s: &mut State) {
             let (mut m, mut g) = ([0.0f32; 3], [0.0f32; 4]);
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
-                if j == i || !is_fluid(pj.phase) {
+                if j == i || !is_fluid(pj.phase()) {
                     return;
                 }
                 let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
@@ -106,7 +107,7 @@ pub fn surface_tension(s: &mut State) {
                     return;
                 }
                 let mut nj = [gj[0] / len_j, gj[1] / len_j];
-                if pj.phase != pi.phase {
+                if pj.phase() != pi.phase() {
                     nj = [-nj[0], -nj[1]];
                 }
                 let rr = r2.sqrt();
@@ -132,7 +133,7 @@ pub fn surface_tension(s: &mut State) {
             } else {
                 2.0 * (g[0] + g[3]) / tr
             };
-            let other = params.materials[(WATER + AIR - pi.phase) as usize].rho0;
+            let other = params.materials[pi.material() as usize].other_rho0;
             let f = -params.surface_tension * div_n / (pi.rho + other);
             Some([f * gi[0], f * gi[1]])
         },

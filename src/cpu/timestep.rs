@@ -3,7 +3,7 @@
 use rayon::prelude::*;
 
 use super::State;
-use crate::state::{MATERIAL_SLOTS, Params, Particle, Rate, WORKGROUP, is_moving};
+use crate::state::{MAX_MATERIALS, Params, Particle, Rate, WORKGROUP, is_moving};
 
 /// Particles per partial: one workgroup.
 const DT_GROUP: usize = WORKGROUP as usize;
@@ -33,20 +33,17 @@ fn partials_of(params: &Params, particles: &[Particle], rates: &[Rate], dt_parti
         let hi = ((g + 1) * DT_GROUP).min(particles.len());
         // -1: no particle of the material. f32::max skips a NaN |v|^2 as f32::min skips the
         // NaN limit it gives.
-        let mut v2_max = [-1.0f32; MATERIAL_SLOTS];
+        let mut v2_max = [-1.0f32; MAX_MATERIALS];
         let mut a2_max = 0.0f32;
         for (p, rate) in particles[lo..hi].iter().zip(&rates[lo..hi]) {
             // Walls and removed particles set no limit (a range of moving particles holds no
             // walls).
-            if !is_moving(p.phase) {
+            if !is_moving(p.phase()) {
                 continue;
             }
             let v2 = p.vel[0] * p.vel[0] + p.vel[1] * p.vel[1];
-            for (m, max) in v2_max.iter_mut().enumerate() {
-                if p.phase as usize == m {
-                    *max = max.max(v2);
-                }
-            }
+            let max = &mut v2_max[p.material() as usize];
+            *max = max.max(v2);
             a2_max = a2_max.max(rate.acc[0] * rate.acc[0] + rate.acc[1] * rate.acc[1]);
         }
         let mut dt = BIG;
@@ -72,7 +69,7 @@ pub fn dt_final(s: &mut State) {
         .copied()
         .fold(BIG, f32::min);
     if dt >= BIG {
-        dt = params.cfl * params.h / params.materials[0].c0;
+        dt = params.cfl * params.h / params.materials[params.wall_material as usize].c0;
     }
     dt = dt.min(params.dt_limit);
     if control.done() {
@@ -94,15 +91,15 @@ pub fn dt_final(s: &mut State) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state::{AIR, SOIL, WALL_NO_SLIP, WATER, is_wall};
+    use crate::state::{AIR, SOIL, WALL_NO_SLIP, WATER, is_wall, tag_of};
 
     /// The WGSL pass's limit of one particle.
     fn particle_dt(params: &Params, p: &Particle, rate: &Rate) -> f32 {
-        if is_wall(p.phase) {
+        if is_wall(p.phase()) {
             return BIG;
         }
         let h = params.h;
-        let c0 = params.materials[p.phase as usize].c0;
+        let c0 = params.materials[p.material() as usize].c0;
         let speed = (p.vel[0] * p.vel[0] + p.vel[1] * p.vel[1]).sqrt();
         let mut dt = params.cfl * h / (c0 + speed);
         let a = (rate.acc[0] * rate.acc[0] + rate.acc[1] * rate.acc[1]).sqrt();
@@ -121,8 +118,9 @@ mod tests {
             cfl: 0.2,
             ..Default::default()
         };
-        for (m, c0) in [(WATER, 40.0), (SOIL, 300.0), (AIR, 55.0)] {
-            params.materials[m as usize].c0 = c0;
+        // Two soils (ids 0 and 3), a water and an air.
+        for (m, c0) in [(0, 300.0), (1, 40.0), (2, 55.0), (3, 120.0)] {
+            params.materials[m].c0 = c0;
         }
         let mut seed = 12345u64;
         let mut next = move || {
@@ -136,11 +134,12 @@ mod tests {
         let mut rates = vec![Rate::default(); n];
         for (i, (p, r)) in particles.iter_mut().zip(rates.iter_mut()).enumerate() {
             let group = i / DT_GROUP;
-            p.phase = match (group % 7, (next() * 4.0) as u32) {
+            p.tag = match (group % 7, (next() * 5.0) as u32) {
                 (0, _) => WALL_NO_SLIP,
-                (_, 0) => WATER,
-                (_, 1) => SOIL,
-                (_, 2) => AIR,
+                (_, 0) => tag_of(WATER, 1),
+                (_, 1) => tag_of(SOIL, 0),
+                (_, 2) => tag_of(AIR, 2),
+                (_, 3) => tag_of(SOIL, 3),
                 _ => WALL_NO_SLIP,
             };
             let scale = 10f32.powi((next() * 8.0) as i32 - 4);
@@ -151,7 +150,7 @@ mod tests {
         }
         // A NaN velocity (the health check's business) is skipped, as its NaN limit is.
         particles[3 * DT_GROUP + 5].vel[0] = f32::NAN;
-        particles[3 * DT_GROUP + 5].phase = WATER;
+        particles[3 * DT_GROUP + 5].tag = tag_of(WATER, 1);
         let mut partials = vec![0.0f32; n.div_ceil(DT_GROUP)];
         partials_of(&params, &particles, &rates, &mut partials);
         for (g, &got) in partials.iter().enumerate() {

@@ -29,7 +29,7 @@ pub fn wall_state(s: &mut State) {
             let mut sum_vw = [0.0f32; 2];
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
-                if !is_fluid(pj.phase) {
+                if !is_fluid(pj.phase()) {
                     return;
                 }
                 let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
@@ -61,7 +61,7 @@ pub fn wall_state(s: &mut State) {
                 let g = params.gravity;
                 p = ((sum_pw + (g[0] * sum_rho_r[0] + g[1] * sum_rho_r[1])) / sum_w).max(0.0);
                 let vf = [sum_vw[0] / sum_w, sum_vw[1] / sum_w];
-                v = if pi.phase == WALL_NO_SLIP {
+                v = if pi.phase() == WALL_NO_SLIP {
                     [-vf[0], -vf[1]]
                 } else {
                     reflect_velocity(vf, normal)
@@ -70,7 +70,11 @@ pub fn wall_state(s: &mut State) {
             // The inverse equation of state (a power) in the parallel part.
             (
                 p,
-                eos_density(p, &params.materials[0], params.background_pressure),
+                eos_density(
+                    p,
+                    &params.materials[params.wall_material as usize],
+                    params.background_pressure,
+                ),
                 v,
                 normal,
             )
@@ -124,7 +128,7 @@ pub fn wall_stress(s: &mut State) {
             let mut sum_vw = [0.0f32; 2];
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = particles[j];
-                if pj.phase != SOIL {
+                if pj.phase() != SOIL {
                     return;
                 }
                 let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
@@ -150,7 +154,7 @@ pub fn wall_stress(s: &mut State) {
                 let gr = (g[0] * sum_rho_r[0] + g[1] * sum_rho_r[1]) / sum_w;
                 let mut sf = sum_sw.map(|s| s / sum_w);
                 let vf = [sum_vw[0] / sum_w, sum_vw[1] / sum_w];
-                if pi.phase == WALL_NO_SLIP {
+                if pi.phase() == WALL_NO_SLIP {
                     v = [-vf[0], -vf[1]];
                 } else {
                     let len = (sum_rw[0] * sum_rw[0] + sum_rw[1] * sum_rw[1]).sqrt();

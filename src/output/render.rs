@@ -9,7 +9,7 @@ use super::font;
 use crate::case::Scene;
 use crate::error::{Error, Result};
 use crate::snapshot::Snapshot;
-use crate::state::{AIR, SOIL, WATER, is_moving, is_wall};
+use crate::state::{Particle, SOIL, WATER, is_moving, is_wall};
 
 /// Height of the legend strip under the domain, pixels.
 pub const LEGEND: usize = 40;
@@ -144,13 +144,44 @@ fn ramp(t: f32) -> [u8; 3] {
     c
 }
 
-/// The colour of a particle drawn by its material (walls grey).
-fn material_colour(phase: u32) -> [u8; 3] {
-    match phase {
-        WATER => [40, 110, 220],
-        SOIL => [170, 120, 60],
-        AIR => [200, 230, 255],
-        _ => [150, 150, 150],
+/// Colours of the materials of each phase, in the order of their ids: browns for soils, blues
+/// for waters, pale blues and violets for airs.
+const SOIL_COLOURS: [[u8; 3]; 4] = [
+    [170, 120, 60],
+    [105, 75, 45],
+    [215, 185, 110],
+    [150, 90, 90],
+];
+const WATER_COLOURS: [[u8; 3]; 4] = [
+    [40, 110, 220],
+    [20, 55, 140],
+    [90, 180, 240],
+    [40, 160, 160],
+];
+const AIR_COLOURS: [[u8; 3]; 4] = [
+    [200, 230, 255],
+    [225, 205, 250],
+    [235, 240, 200],
+    [190, 250, 230],
+];
+const WALL_COLOUR: [u8; 3] = [150, 150, 150];
+
+/// The colour of a particle drawn by its material: the k-th material of a phase takes the k-th
+/// colour of its phase's list (walls grey).
+fn material_colour(scene: &Scene, p: &Particle) -> [u8; 3] {
+    match scene.material_of(p) {
+        Some(m) => {
+            let rank = (scene.materials[..m.id as usize].iter())
+                .filter(|o| o.phase == m.phase)
+                .count();
+            let colours = match m.phase {
+                SOIL => &SOIL_COLOURS,
+                WATER => &WATER_COLOURS,
+                _ => &AIR_COLOURS,
+            };
+            colours[rank % colours.len()]
+        }
+        None => WALL_COLOUR,
     }
 }
 
@@ -212,7 +243,7 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
     let value = |i: usize| {
         let p = &particles[i];
         let c = column.as_ref()?;
-        (is_moving(p.phase) && c.phase.is_none_or(|ph| ph == p.phase)).then(|| c.values[i])
+        (is_moving(p.phase()) && c.phase.is_none_or(|ph| ph == p.phase())).then(|| c.values[i])
     };
     let values: Vec<Option<f32>> = (0..particles.len()).map(value).collect();
     let (lo, hi) = colour_range(values.iter().flatten().copied().collect());
@@ -224,12 +255,12 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
         (0..particles.len()).partition(|&i| values[i].is_some());
     for i in rest.into_iter().chain(carrying) {
         let p = &particles[i];
-        if !(is_moving(p.phase) || is_wall(p.phase)) {
+        if !(is_moving(p.phase()) || is_wall(p.phase())) {
             continue;
         }
         let c = match values[i] {
             Some(v) => ramp(((v - lo) / span).clamp(0.0, 1.0)),
-            None => material_colour(p.phase),
+            None => material_colour(scene, p),
         };
         let x = (p.pos[0] as f64 - d.min[0]) * scale;
         let y = (d.max[1] - p.pos[1] as f64) * scale;
@@ -265,11 +296,15 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
         }
         None => {
             let mut x = w / 4;
-            for m in scene.materials.iter().flatten() {
-                img.rect(x, row + 2, 10, 10, material_colour(m.slot));
+            for m in &scene.materials {
+                let particle = Particle {
+                    tag: m.tag(),
+                    ..Default::default()
+                };
+                img.rect(x, row + 2, 10, 10, material_colour(scene, &particle));
                 x = img.text(x + 14, row + 3, 1, &m.name) + 12;
             }
-            img.rect(x, row + 2, 10, 10, material_colour(u32::MAX));
+            img.rect(x, row + 2, 10, 10, WALL_COLOUR);
             img.text(x + 14, row + 3, 1, "walls");
         }
     }

@@ -127,12 +127,12 @@ pub fn gpu_window(scene: &sph3::Scene, t: f64) -> Option<Agreement> {
     let moving = cpu
         .iter()
         .zip(&gpu)
-        .filter(|(c, _)| sph3::state::is_moving(c.phase));
+        .filter(|(c, _)| sph3::state::is_moving(c.phase()));
     for (c, g) in moving {
         let d = |u: [f32; 2], v: [f32; 2]| ((u[0] - v[0]) as f64).hypot((u[1] - v[1]) as f64);
         let dp = (c.p as f64 - g.p as f64).abs();
         if dp > a.pressure {
-            (a.pressure, a.worst) = (dp, (c.phase, c.pos));
+            (a.pressure, a.worst) = (dp, (c.phase(), c.pos));
         }
         a.position = a.position.max(d(c.pos, g.pos));
         a.velocity = a.velocity.max(d(c.vel, g.vel));
@@ -221,7 +221,7 @@ pub fn check_vtu(bytes: &[u8], n: usize) {
             ty == "Float32",
         ));
     }
-    assert_eq!(offsets.len(), 4 + 1 + 3, "fields + points + cells");
+    assert_eq!(offsets.len(), 5 + 1 + 3, "fields + points + cells");
     for (off, width, float) in offsets {
         let at = start + off;
         let len = u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
@@ -270,7 +270,7 @@ pub fn taylor_green(dx: f64, mu: f64, u: f32, shifting: f64) -> sph3::Scene {
     for p in scene
         .particles
         .iter_mut()
-        .filter(|p| p.phase == sph3::state::WATER)
+        .filter(|p| p.phase() == sph3::state::WATER)
     {
         let [x, y] = p.pos;
         p.vel = [
