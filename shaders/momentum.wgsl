@@ -67,16 +67,22 @@ fn soil_acceleration(i: u32, pi: Particle) -> vec2<f32> {
                 vj = sj.wall_vel;
                 art_j = vec3<f32>(0.0);
             }
-            // Two soils meet with the mean of their alpha c0.
+            // Two soils meet with the mean of their alpha c0, and their stresses as
+            // (sigma_i + sigma_j) / (rho_i rho_j): across their density jump the
+            // sigma / rho^2 form pushes a uniform stress (sum_j V_j (rho_j / rho_i^2 + 1 / rho_j)
+            // grad W is not zero there), which set rows beside the interface oscillating.
+            let across = !wall_j && pj.tag != pi.tag;
             var coef = visc_coef;
-            if (!wall_j && pj.tag != pi.tag) {
+            var stress_term = ti + sj.stress.xyz / (rho_j * rho_j);
+            if (across) {
                 let mj_params = material(pj.tag);
                 coef = -(0.5 * (mat.alpha * mat.c0 + mj_params.alpha * mj_params.c0)) * sup.h;
+                stress_term = (si.stress.xyz + sj.stress.xyz) / (pi.rho * rho_j);
             }
             // Walls carry the mirrored soil velocity (free-slip: the normal part only).
             let vr = min(dot(pi.vel - vj, r), 0.0);
             let visc = coef * vr / ((r2 + sup.eps) * (0.5 * (pi.rho + rho_j)));
-            var t = ti + sj.stress.xyz / (rho_j * rho_j) - vec3<f32>(visc, visc, 0.0);
+            var t = stress_term - vec3<f32>(visc, visc, 0.0);
             if (has_art_i || any(art_j != vec3<f32>(0.0))) {
                 let f = kernel_w(rr, sup.h, params.kernel_norm, params.kernel) * mat.inv_w_dx;
                 t += pow(f, ART_EXPONENT) * (si.art + art_j);

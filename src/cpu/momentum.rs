@@ -69,21 +69,26 @@ fn soil_acceleration(
             vj = sj.wall_vel;
             art_j = [0.0; 3];
         }
-        // Two soils meet with the mean of their alpha c0.
-        let coef = if !wall_j && pj.tag != pi.tag {
+        // Two soils meet with the mean of their alpha c0, and their stresses as (sigma_i +
+        // sigma_j) / (rho_i rho_j) (the WGSL loop says why).
+        let rho2_j = rho_j * rho_j;
+        let (coef, stress_term) = if !wall_j && pj.tag != pi.tag {
             let mj_params = &params.materials[pj.material() as usize];
-            -(0.5 * (mat.alpha * mat.c0 + mj_params.alpha * mj_params.c0)) * h
+            let rho_ij = pi.rho * rho_j;
+            (
+                -(0.5 * (mat.alpha * mat.c0 + mj_params.alpha * mj_params.c0)) * h,
+                [0, 1, 2].map(|k| (si.stress[k] + sj.stress[k]) / rho_ij),
+            )
         } else {
-            visc_coef
+            (visc_coef, [0, 1, 2].map(|k| ti[k] + sj.stress[k] / rho2_j))
         };
         // Walls carry the mirrored soil velocity (free-slip: the normal part only).
         let vr = dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], r).min(0.0);
         let visc = coef * vr / ((r2 + eps) * (0.5 * (pi.rho + rho_j)));
-        let rho2_j = rho_j * rho_j;
         let mut t = [
-            ti[0] + sj.stress[0] / rho2_j - visc,
-            ti[1] + sj.stress[1] / rho2_j - visc,
-            ti[2] + sj.stress[2] / rho2_j - 0.0,
+            stress_term[0] - visc,
+            stress_term[1] - visc,
+            stress_term[2] - 0.0,
         ];
         if has_art_i || art_j != [0.0; 3] {
             let f = kernel_w(rr, h, params.kernel_norm, params.kernel) * mat.inv_w_dx;
