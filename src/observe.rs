@@ -83,13 +83,10 @@ pub fn evaluate(obs: &Observer, scene: &Scene, state: &Snapshot, t: f64, out: &m
             material,
             ..
         } => out.push(match state.records::<Soil>() {
-            Some(soil) => interpolate(
-                scene,
-                particles,
-                Select::material_or_all(*material),
-                *point,
-                |i, _| soil[i].stress[*k] as f64,
-            ),
+            Some(soil) => {
+                let of = Select::material_or_all(*material);
+                stress_at(scene, particles, soil, of, *k, *point)
+            }
             None => f64::NAN,
         }),
         _ => out.push(value(obs, scene, particles)),
@@ -467,6 +464,20 @@ pub fn probe(
         // Read from the soil records by `evaluate`.
         Quantity::Stress(_) => f64::NAN,
     })
+}
+
+/// Shepard-interpolated stress component `k` (xx, yy, xy: 0, 1, 2; Pa, tension positive) of
+/// the soil particles `of` selects at a point, from their `soil` records (NaN where none is
+/// near).
+pub fn stress_at(
+    scene: &Scene,
+    particles: &[Particle],
+    soil: &[Soil],
+    of: Select,
+    k: usize,
+    point: [f64; 2],
+) -> f64 {
+    interpolate(scene, particles, of, point, |i, _| soil[i].stress[k] as f64)
 }
 
 /// Shepard interpolation at a point of `value(index, particle)` over the moving particles (of

@@ -314,7 +314,8 @@ fn overburden(
     particles: &mut [Particle],
     stresses: &mut [[f32; 4]],
 ) {
-    let column = |pos: [f64; 2]| (pos[0] / dx).round() as i64;
+    // Sites lie at (i + 1/2) dx: the floor is i whatever the rounding.
+    let column = |pos: [f64; 2]| (pos[0] / dx).floor() as i64;
     let mut columns: std::collections::HashMap<i64, Vec<(f64, f64)>> = Default::default();
     for w in weights {
         columns
