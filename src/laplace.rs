@@ -323,6 +323,14 @@ fn conjugate_gradients(apply: &dyn Fn(&[f64], &mut [f64]), b: &[f64], x: &mut [f
 mod tests {
     use super::*;
 
+    /// The sheet-pile box of the cases with a 20 mm pile.
+    const SHEET_PILE: SheetPileBox = SheetPileBox {
+        width: 0.8,
+        depth: 0.3,
+        pile: [0.39, 0.41],
+        tip: 0.2,
+    };
+
     /// A thin pile in deep ground against the closed form (the slit half-plane mapped by
     /// w = sqrt(z^2 + D^2), phi = 1/2 - Re(arcsin(w / D)) / pi downstream): the head 0.28518 at
     /// (D/2, -D) and 0.11123 at (D, -D/2) from the pile's foot, Terzaghi's factor h_cr / (i_cr D)
@@ -364,12 +372,7 @@ mod tests {
     /// and independent of the grid to a fraction of a percent.
     #[test]
     fn the_solution_is_antisymmetric_and_converged() {
-        let g = SheetPileBox {
-            width: 0.8,
-            depth: 0.3,
-            pile: [0.39, 0.41],
-            tip: 0.2,
-        };
+        let g = SHEET_PILE;
         let coarse = Seepage::solve(g, 0.005);
         let fine = Seepage::solve(g, 0.0025);
         assert!((fine.phi(0.1, 0.3) - 1.0).abs() < 1e-9);
@@ -393,12 +396,7 @@ mod tests {
     /// the grid.
     #[test]
     fn layered_ground_meets_its_limits_and_converges() {
-        let g = SheetPileBox {
-            width: 0.8,
-            depth: 0.3,
-            pile: [0.39, 0.41],
-            tip: 0.2,
-        };
+        let g = SHEET_PILE;
         let cell = 0.005;
         let plain = Seepage::solve(g, cell);
         let scaled = Seepage::solve_with(g, cell, |_, _| 3.0);

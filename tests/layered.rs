@@ -163,7 +163,7 @@ const COLUMN_END: f64 = 0.6;
 /// too: both are printed); the pore water hydrostatic within 1 % of rho_w g H_w; and nothing
 /// slips or flows at the interface: the two layers' particles within 2h of it move alike (their
 /// mean horizontal displacements within 0.01 dx), and soil and water there are at rest as a tank
-/// at rest is (below 1e-3 sqrt(g H_w), VALIDATION.md section 2). The GPU runs the first 0.02 s
+/// at rest is (below 1e-3 sqrt(g H_w), VALIDATION.md section 2). The GPU runs the first 5 ms
 /// against the CPU path.
 #[test]
 fn layered_ground_carries_the_weight_of_each_layer() {
@@ -190,7 +190,8 @@ fn layered_ground_carries_the_weight_of_each_layer() {
     };
     let near_interface = |p: &Particle, by: f64| ((p.pos[1] as f64) - interface).abs() < by;
     let p_scale = RHO_W * G * water_top;
-    common::assert_gpu_window(&scene, 0.02, "layered ground", p_scale, (G * top).sqrt());
+    // The GPU window is short: lavapipe runs this scene at a tenth of the CPU path's rate.
+    common::assert_gpu_window(&scene, 0.005, "layered ground", p_scale, (G * top).sqrt());
     for backend in common::validation_backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
         sim.advance_to(0.1)
@@ -313,7 +314,7 @@ const DOWNSTREAM_LEVEL: f64 = 0.48;
 /// solution; no heave. The steady seepage depends on the conductivities' ratio only, so both
 /// are taken ten times the case's, which drains the less permeable layer within the hold (at
 /// the case's own, its consolidation takes about a second: c_v = 0.013 m^2/s over 0.1 m). The
-/// GPU runs the first 0.03 s against the CPU path.
+/// GPU runs the first 0.01 s against the CPU path.
 #[test]
 fn seepage_under_a_pile_on_layered_ground_matches_its_laplace_solution() {
     let scene = common::case_with("layered_sheet_pile", |_| {});
@@ -342,7 +343,7 @@ fn seepage_under_a_pile_on_layered_ground_matches_its_laplace_solution() {
     });
     let clear = 2.0 * scene.h;
     let p_scale = RHO_W * G * (DOWNSTREAM_LEVEL + h);
-    common::assert_gpu_window(&scene, 0.03, "layered sheet pile", p_scale, G * h / 100.0);
+    common::assert_gpu_window(&scene, 0.01, "layered sheet pile", p_scale, G * h / 100.0);
     for backend in common::validation_backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
         sim.advance_to(HOLD)
