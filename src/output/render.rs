@@ -9,7 +9,7 @@ use super::font;
 use crate::case::Scene;
 use crate::error::{Error, Result};
 use crate::snapshot::Snapshot;
-use crate::state::{Particle, SOIL, WATER, is_moving, is_wall};
+use crate::state::{SOIL, WATER, is_moving, is_wall};
 
 /// Height of the legend strip under the domain, pixels.
 pub const LEGEND: usize = 40;
@@ -166,23 +166,22 @@ const AIR_COLOURS: [[u8; 3]; 4] = [
 ];
 const WALL_COLOUR: [u8; 3] = [150, 150, 150];
 
-/// The colour of a particle drawn by its material: the k-th material of a phase takes the k-th
-/// colour of its phase's list (walls grey).
-fn material_colour(scene: &Scene, p: &Particle) -> [u8; 3] {
-    match scene.material_of(p) {
-        Some(m) => {
-            let rank = (scene.materials[..m.id as usize].iter())
-                .filter(|o| o.phase == m.phase)
-                .count();
+/// Each material's colour, by id: the k-th material of a phase takes the k-th colour of its
+/// phase's list.
+fn material_colours(scene: &Scene) -> Vec<[u8; 3]> {
+    let mut rank = [0usize; 3];
+    (scene.materials.iter())
+        .map(|m| {
             let colours = match m.phase {
                 SOIL => &SOIL_COLOURS,
                 WATER => &WATER_COLOURS,
                 _ => &AIR_COLOURS,
             };
-            colours[rank % colours.len()]
-        }
-        None => WALL_COLOUR,
-    }
+            let k = &mut rank[m.phase as usize];
+            *k += 1;
+            colours[(*k - 1) % colours.len()]
+        })
+        .collect()
 }
 
 /// Colour range of a scalar field: its 1st to 99th percentile, so that a few extreme particles
@@ -253,6 +252,7 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
     // over a soil's strain rate) does not hide it.
     let (carrying, rest): (Vec<usize>, Vec<usize>) =
         (0..particles.len()).partition(|&i| values[i].is_some());
+    let palette = material_colours(scene);
     for i in rest.into_iter().chain(carrying) {
         let p = &particles[i];
         if !(is_moving(p.phase()) || is_wall(p.phase())) {
@@ -260,7 +260,8 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
         }
         let c = match values[i] {
             Some(v) => ramp(((v - lo) / span).clamp(0.0, 1.0)),
-            None => material_colour(scene, p),
+            None if is_wall(p.phase()) => WALL_COLOUR,
+            None => palette[p.material() as usize],
         };
         let x = (p.pos[0] as f64 - d.min[0]) * scale;
         let y = (d.max[1] - p.pos[1] as f64) * scale;
@@ -296,12 +297,8 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
         }
         None => {
             let mut x = w / 4;
-            for m in &scene.materials {
-                let particle = Particle {
-                    tag: m.tag(),
-                    ..Default::default()
-                };
-                img.rect(x, row + 2, 10, 10, material_colour(scene, &particle));
+            for (m, &colour) in scene.materials.iter().zip(&palette) {
+                img.rect(x, row + 2, 10, 10, colour);
                 x = img.text(x + 14, row + 3, 1, &m.name) + 12;
             }
             img.rect(x, row + 2, 10, 10, WALL_COLOUR);
