@@ -52,7 +52,7 @@ struct Head {
     level: f32,
     rate: f32,
     lattice_sum: f32,
-    _pad: f32,
+    phase: u32,
 }
 
 // What f32 could not take of a step's position and density update (`drift`).

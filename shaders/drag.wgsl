@@ -1,8 +1,8 @@
-// Soil-water coupling of the paper's Eq. (7), pairwise and implicit. The water layer carries
-// rho_w per unit volume of the mixture and moves, inside the soil, at the superficial velocity
-// u = q + v_s (its continuity is then the mixture's volume balance), so the drag per unit volume
-// is the seepage force j = gamma_w (u - v_s) / k = gamma_w q / k. A soil particle i and a water
-// particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C R_i R_j V_i V_j W_ij /
+// Soil-fluid coupling of the paper's Eq. (7), pairwise and implicit. The fluid layer (water and
+// air) carries each fluid's density per unit volume of the mixture and moves, inside the soil,
+// at the superficial velocity u = q + v_s (its continuity is then the mixture's volume balance),
+// so the drag per unit volume is the seepage force j = mu_f (u - v_s) / K = gamma_w q / k for
+// water. A soil particle i and a fluid particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C R_i R_j V_i V_j W_ij /
 // max(M_i, M_j), C = rho_w |g| / k_ref (`params.drag`), R each particle's resistivity: its
 // material's factor (a soil's k_ref / k, a fluid's mu / mu_w: the pair then takes the soil's
 // permeability and the fluid's viscosity), times k / k(n) by Kozeny-Carman from a soil
@@ -29,14 +29,19 @@
 @group(0) @binding(17) var<storage, read_write> drag_dv: array<vec2<f32>>;
 @group(0) @binding(19) var<storage, read_write> own_volume: array<f32>;
 
-// No particle has this phase.
-const NO_PARTNER: u32 = 0xffffffffu;
-
-// The partner phase of a drag pair of a particle's tag: water for soil, soil for water, none
-// otherwise.
-fn partner(tag: u32) -> u32 {
+// The phases a particle of `tag` exchanges drag with, as a mask of bits 1 << phase: the fluids
+// (water and air) for soil, soil for a fluid, none (0) for walls and removed particles.
+fn partners(tag: u32) -> u32 {
     let phase = phase_of(tag);
-    return select(select(NO_PARTNER, SOIL, phase == WATER), WATER, phase == SOIL);
+    if (phase == SOIL) {
+        return (1u << WATER) | (1u << AIR);
+    }
+    return select(0u, 1u << SOIL, is_fluid(phase));
+}
+
+// Whether a neighbour of `tag` is of a phase of `mask`.
+fn in_mask(mask: u32, tag: u32) -> bool {
+    return ((mask >> phase_of(tag)) & 1u) != 0u;
 }
 
 // The solid fractions between which Kozeny-Carman is followed: a skeleton looser or denser
@@ -72,7 +77,7 @@ fn own_volume_sum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     }
     let pi = particles[i];
     let phase_i = phase_of(pi.tag);
-    if (partner(pi.tag) == NO_PARTNER) {
+    if (partners(pi.tag) == 0u) {
         return;
     }
     let sup = support();
@@ -98,13 +103,13 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
         return;
     }
     let pi = particles[i];
-    let other = partner(pi.tag);
-    if (other == NO_PARTNER) {
+    let other = partners(pi.tag);
+    if (other == 0u) {
         drag_rate[i] = 0.0;
         return;
     }
     let sup = support();
-    var partners = 0.0;
+    var sum = 0.0;
     let res_i = resistivity(pi);
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
@@ -112,14 +117,14 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (phase_of(pj.tag) == other) {
+            if (in_mask(other, pj.tag)) {
                 let res = res_i * resistivity(pj);
-                partners += volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * res;
+                sum += volume_weight(pi.pos, pj, sup) * pair_scale(i, j) * res;
             }
         }
     }
     // beta_i = sum_j kappa_ij / m_i = C sum_j V_j W_ij / max(M_i, M_j) / rho_i.
-    drag_rate[i] = params.drag * partners / pi.rho;
+    drag_rate[i] = params.drag * sum / pi.rho;
 }
 
 @compute @workgroup_size(WG)
@@ -130,7 +135,7 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         return;
     }
     let pi = particles[i];
-    let other = partner(pi.tag);
+    let other = partners(pi.tag);
     let sup = support();
     let beta_i = drag_rate[i];
     let res_i = resistivity(pi);
@@ -141,7 +146,7 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (phase_of(pj.tag) != other) {
+            if (!in_mask(other, pj.tag)) {
                 continue;
             }
             let res = res_i * resistivity(pj);
@@ -159,7 +164,7 @@ fn commit_drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     if (i >= dispatch.end || control.dt == 0.0) {
         return;
     }
-    if (partner(particles[i].tag) == NO_PARTNER) {
+    if (partners(particles[i].tag) == 0u) {
         return;
     }
     particles[i].vel = particles[i].vel + drag_dv[i];

@@ -7,7 +7,9 @@
 // it, and the zone supplies (or takes) the mass its spreading (or crowding) particles would
 // otherwise lose from the pressure they hold: a reservoir whose level does not move.
 // `level + rate elapsed` follows the head schedule, which the host splits into the linear
-// pieces of its advances.
+// pieces of its advances. An air zone (phase AIR) holds its air at the pressure `level` at the
+// zone's lower corner, hydrostatic in the air's weight, p = level + rho_a g . (x - min), with the
+// mass rho_a V of its air and walls.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(3) var<uniform> dispatch: Dispatch;
@@ -25,12 +27,15 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
         return;
     }
     let pi = particles[i];
-    if (phase_of(pi.tag) != WATER) {
+    let phase_i = phase_of(pi.tag);
+    if (!is_fluid(phase_i)) {
         return;
     }
+    // The first zone of the particle's phase that holds it.
     var zone = params.n_heads;
     for (var z = 0u; z < params.n_heads; z++) {
-        if (all(pi.pos >= heads[z].min) && all(pi.pos <= heads[z].max)) {
+        let h = heads[z];
+        if (h.phase == phase_i && all(pi.pos >= h.min) && all(pi.pos <= h.max)) {
             zone = z;
             break;
         }
@@ -51,15 +56,18 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
             let r = pi.pos - pj.pos;
             let r2 = dot(r, r);
             let phase_j = phase_of(pj.tag);
-            if ((phase_j == WATER || is_wall(phase_j)) && r2 < sup.support2) {
+            if ((phase_j == phase_i || is_wall(phase_j)) && r2 < sup.support2) {
                 sum_w += kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
             }
         }
     }
     let mat = material(pi.tag);
     let level = head.level + head.rate * control.elapsed;
-    let pressure = max(mat.rho0 * length(params.gravity) * (level - pi.pos.y), 0.0)
-        + params.background_pressure;
+    var pressure = max(mat.rho0 * length(params.gravity) * (level - pi.pos.y), 0.0);
+    if (phase_i == AIR) {
+        pressure = level + mat.rho0 * dot(params.gravity, pi.pos - head.min);
+    }
+    pressure += params.background_pressure;
     let rho = eos_density(pressure, mat);
     particles[i].rho = rho;
     particles[i].p = pressure;

@@ -14,7 +14,7 @@ use crate::params::params_for;
 use crate::physics::energy::soil_energy;
 use crate::records::RecordSet;
 use crate::snapshot::Snapshot;
-use crate::state::{Particle, SOIL, Soil, WATER, is_fluid, is_moving};
+use crate::state::{AIR, Particle, SOIL, Soil, WATER, is_fluid, is_moving};
 
 /// The moving particles an observer reads: all of them, those of a phase (every material of
 /// it), or those of one material.
@@ -141,11 +141,16 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
             surface_height(scene, particles, m(*material), *x)
         }
         Observer::DarcyFlux {
-            material, y, span, ..
+            material,
+            fluid,
+            y,
+            span,
+            ..
         } => darcy_flux(
             scene,
             particles,
             m(*material),
+            *fluid,
             *y,
             span_of(scene, m(*material), *span),
         ),
@@ -173,6 +178,15 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
             mass_mean(particles, m(*material), |p| p.vel[1] as f64)
         }
         Observer::Circularity { material, .. } => circularity(scene, particles, m(*material)),
+        Observer::GasVolume {
+            material, region, ..
+        } => gas_in_soil(scene, particles, m(*material), *region).0,
+        Observer::GasSaturation {
+            material, region, ..
+        } => {
+            let (gas, pores) = gas_in_soil(scene, particles, m(*material), *region);
+            gas / pores
+        }
         Observer::SurfaceProfile { .. }
         | Observer::BlockEdge { .. }
         | Observer::HeadLoss { .. } => {
@@ -269,20 +283,21 @@ pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
     (0..fluid.len()).filter(|&k| caught(k)).count()
 }
 
-/// Specific discharge through the horizontal line at `y` across `span`, m/s, positive up: the
-/// mean over stations dx apart of the water layer's vertical velocity (every water), which
-/// inside a saturated soil is the superficial u = q + v_s, less the soil's (NaN where neither
-/// is near).
+/// Specific discharge of a pore `fluid` through the horizontal line at `y` across `span`, m/s,
+/// positive up: the mean over stations dx apart of the fluid's vertical velocity, which inside
+/// a saturated soil is the superficial u = q + v_s, less the soil's (NaN where neither is
+/// near).
 pub fn darcy_flux(
     scene: &Scene,
     particles: &[Particle],
     soil: Select,
+    fluid: Select,
     y: f64,
     span: [f64; 2],
 ) -> f64 {
     let (mut sum, mut n) = (0.0, 0);
     for x in stations(scene, span) {
-        let u = probe(scene, particles, Select::Phase(WATER), Quantity::Vy, [x, y]);
+        let u = probe(scene, particles, fluid, Quantity::Vy, [x, y]);
         let v = probe(scene, particles, soil, Quantity::Vy, [x, y]);
         if u.is_finite() && v.is_finite() {
             sum += u - v;
@@ -478,6 +493,69 @@ pub fn stress_at(
     point: [f64; 2],
 ) -> f64 {
     interpolate(scene, particles, of, point, |i, _| soil[i].stress[k] as f64)
+}
+
+/// The porosity of a saturated soil particle at its density, 1 - (1 - n0) rho / rho0 (its
+/// solid fraction follows its density), or None for a dry soil or a fluid.
+pub fn porosity(scene: &Scene, p: &Particle) -> Option<f64> {
+    let mat = scene.material(p.material())?;
+    let n0 = mat.soil?.seepage?.porosity;
+    Some(1.0 - (1.0 - n0) * p.rho as f64 / mat.rho0)
+}
+
+/// The air in the pores of the soil `soil` selects inside `region` ([min, max], m), and those
+/// pores' volume, m^3 per metre: each air particle in the region whose soil cover
+/// sum_j V_j W_ij is at least 1/2 counts its volume times the cover-weighted porosity around
+/// it; the pores are sum_j n_j V_j over the soil particles in the region.
+pub fn gas_in_soil(
+    scene: &Scene,
+    particles: &[Particle],
+    soil: Select,
+    [min, max]: [[f64; 2]; 2],
+) -> (f64, f64) {
+    let inside = |p: &Particle| (0..2).all(|k| (min[k]..=max[k]).contains(&(p.pos[k] as f64)));
+    let h = scene.h as f32;
+    let kind = scene.kernel.id();
+    let norm = kernel_norm(h, kind);
+    // The soil particles near the region, binned in cells of the support 2h.
+    let cell = 2.0 * h;
+    let key = |pos: [f32; 2]| {
+        (
+            (pos[0] / cell).floor() as i64,
+            (pos[1] / cell).floor() as i64,
+        )
+    };
+    let mut bins: std::collections::HashMap<(i64, i64), Vec<(&Particle, f64)>> = Default::default();
+    let mut pores = 0.0;
+    for p in particles.iter().filter(|p| soil.holds(p)) {
+        let Some(n) = porosity(scene, p) else {
+            continue;
+        };
+        bins.entry(key(p.pos)).or_default().push((p, n));
+        if inside(p) {
+            pores += n * (p.mass / p.rho) as f64;
+        }
+    }
+    let mut gas = 0.0;
+    for a in particles.iter().filter(|p| p.phase() == AIR && inside(p)) {
+        let (cx, cy) = key(a.pos);
+        let (mut cover, mut n_sum) = (0.0f64, 0.0f64);
+        for (dx, dy) in (-1..=1).flat_map(|x| (-1..=1).map(move |y| (x, y))) {
+            for (p, n) in bins.get(&(cx + dx, cy + dy)).into_iter().flatten() {
+                let d = [p.pos[0] - a.pos[0], p.pos[1] - a.pos[1]];
+                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                if r < cell {
+                    let w = (kernel_w(r, h, norm, kind) * p.mass / p.rho) as f64;
+                    cover += w;
+                    n_sum += w * n;
+                }
+            }
+        }
+        if cover >= 0.5 {
+            gas += (a.mass / a.rho) as f64 * n_sum / cover;
+        }
+    }
+    (gas, pores)
 }
 
 /// Shepard interpolation at a point of `value(index, particle)` over the moving particles (of

@@ -121,7 +121,7 @@ pub fn head_levels(scene: &Scene, t: f64) -> Vec<Head> {
                 level: level as f32,
                 rate: rate as f32,
                 lattice_sum,
-                _pad: 0.0,
+                phase: z.phase,
             }
         })
         .collect()

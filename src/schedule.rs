@@ -74,7 +74,7 @@ fn drag(s: &Scene) -> bool {
     s.drag()
 }
 fn heads(s: &Scene) -> bool {
-    !s.heads.is_empty() && s.has_phase(WATER)
+    s.heads.iter().any(|z| s.has_phase(z.phase))
 }
 fn capillary(s: &Scene) -> bool {
     s.has_surface_tension()

@@ -141,7 +141,7 @@ pub struct Carry {
 pub const MAX_HEADS: u32 = 8;
 
 /// A head zone as the `hold_heads` pass reads it: the water in `min..max` is held at
-/// rho_w |g| (level + rate t - y), t the time since the start of the current advance (which
+/// rho_w |g| (level + rate t - y) (the air at level + rate t + rho_a g . (x - min)), t the time since the start of the current advance (which
 /// the host splits at the schedule's breakpoints, so the level is linear within it), with the
 /// mass rho_w V of the volume V = `lattice_sum / sum_j W_ij` its particle fills. 32 bytes.
 #[repr(C)]
@@ -153,7 +153,9 @@ pub struct Head {
     pub rate: f32,
     /// dx^2 sum W over the particle lattice: a particle's volume is this over its kernel sum.
     pub lattice_sum: f32,
-    pub _pad: f32,
+    /// The phase it holds: `WATER` at the hydrostatic pressure of `level`, `AIR` at the
+    /// pressure `level` (Pa) at `min`, hydrostatic in the air's weight.
+    pub phase: u32,
 }
 
 /// Constants of one material of the table. 80 bytes.

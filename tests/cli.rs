@@ -146,13 +146,6 @@ fn typos_and_bad_kinds_are_named() {
     assert_mentions(&msg, &["run", "end_tme"]);
     let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("lava"));
     assert_mentions(&msg, &["materials.water.kind", "lava"]);
-    let msg = error_in("granular_collapse", |v| {
-        v["materials"]["gas"] = serde_json::json!({ "kind": "air", "density": 1.2 })
-    });
-    assert_mentions(
-        &msg,
-        &["materials.gas.kind", "air with soil", "not available"],
-    );
     let msg = error_after(|v| v["run"]["cfl"] = serde_json::json!(4.5));
     assert_mentions(&msg, &["run.cfl", "4.5"]);
     let msg = error_after(|v| v["bodies"][0]["velocity"] = serde_json::json!([1.0]));

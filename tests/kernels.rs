@@ -475,6 +475,7 @@ fn mixed_state(layered: bool) -> (sph3::Scene, CpuBackend) {
             v["materials"]["dyed"] = serde_json::json!({
                 "kind": "water", "density": 1000.0, "delta": 0.05
             });
+            v["materials"]["gas"] = serde_json::json!({ "kind": "air", "density": 1.2 });
             let bodies = v["bodies"].as_array_mut().unwrap();
             bodies.insert(
                 0,
@@ -484,6 +485,14 @@ fn mixed_state(layered: bool) -> (sph3::Scene, CpuBackend) {
             );
             bodies.last_mut().unwrap()["material"] = serde_json::json!("dyed");
             bodies.last_mut().unwrap()["rectangle"]["max"] = serde_json::json!([0.08, 0.07]);
+            // Air in the pores of the column's lower left corner, under the dyed water.
+            bodies.insert(
+                1,
+                serde_json::json!({
+                    "material": "gas", "circle": { "center": [0.03, 0.02], "radius": 0.015 },
+                    "hydrostatic": true, "level": 0.07
+                }),
+            );
         }
         v["walls"][0]["slip"] = serde_json::json!("free");
         v["walls"].as_array_mut().unwrap().push(serde_json::json!({
@@ -495,6 +504,14 @@ fn mixed_state(layered: bool) -> (sph3::Scene, CpuBackend) {
             "region": { "min": [0.32, 0.0], "max": [0.4, 0.03] },
             "level": [[0.0, 0.06], [1.0, 0.07]]
         }]);
+        if layered {
+            // And the air in the pores below 0.02 m held at a pressure rising with time.
+            v["heads"].as_array_mut().unwrap().push(serde_json::json!({
+                "name": "gas_inlet",
+                "region": { "min": [0.0, 0.0], "max": [0.08, 0.02] },
+                "pressure": [[0.0, 650.0], [1.0, 700.0]]
+            }));
+        }
     });
     let mut cpu = CpuBackend::new(&scene);
     cpu.state.buf.heads = sph3::params::head_levels(&scene, 0.0);

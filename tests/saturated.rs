@@ -309,7 +309,14 @@ fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
         }
     }
     let span = [0.05, 0.35];
-    let q = darcy_flux(&scene, &ps, Select::Phase(SOIL), 0.1, span);
+    let q = darcy_flux(
+        &scene,
+        &ps,
+        Select::Phase(SOIL),
+        Select::Phase(WATER),
+        0.1,
+        span,
+    );
     let h = heave(&scene, &ps, Select::Phase(SOIL), span);
     eprintln!(
         "darcy_flux {q:.4e} m/s (u - v_s = {:.4e}), heave {h:.5} m",
@@ -433,7 +440,14 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
             base - top,
             100.0 * held,
             heave / scene.dx,
-            sph3::observe::darcy_flux(&scene, ps, Select::Phase(SOIL), 0.085, span)
+            sph3::observe::darcy_flux(
+                &scene,
+                ps,
+                Select::Phase(SOIL),
+                Select::Phase(WATER),
+                0.085,
+                span,
+            )
         );
         assert!((0.45..0.55).contains(&(i / 0.971)), "{backend:?}: i = {i}");
         assert!(

@@ -90,7 +90,7 @@ fn shared_structs_match_rust_layout() {
                 ("level", offset_of!(Head, level)),
                 ("rate", offset_of!(Head, rate)),
                 ("lattice_sum", offset_of!(Head, lattice_sum)),
-                ("_pad", offset_of!(Head, _pad)),
+                ("phase", offset_of!(Head, phase)),
             ],
         ),
         (

@@ -7,18 +7,23 @@ use super::scene::{HeadZone, Material};
 use super::schema::{CaseFile, Rect};
 use crate::state;
 
-/// A head boundary: the water inside `region` is held at the hydrostatic pressure of a
-/// piezometric `level`, rho_w |g| (level - y), constant or on a schedule.
+/// A head boundary: the water inside `region` held at the hydrostatic pressure of a
+/// piezometric `level`, rho_w |g| (level - y), or the air inside it at a `pressure` (gauge, Pa,
+/// at the region's lower corner, hydrostatic in the air's own weight above it); either
+/// constant or on a schedule.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HeadSpec {
     pub name: String,
     pub region: Rect,
-    pub level: LevelSpec,
+    #[serde(default)]
+    pub level: Option<LevelSpec>,
+    #[serde(default)]
+    pub pressure: Option<LevelSpec>,
 }
 
-/// A piezometric level, m: one value, or [t, level] points (s, m) joined linearly and held
-/// before the first and after the last.
+/// A piezometric level (m) or a pressure (Pa): one value, or [t, value] points joined linearly
+/// and held before the first and after the last.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(untagged)]
 pub enum LevelSpec {
@@ -29,8 +34,9 @@ pub enum LevelSpec {
 /// Most head zones a scene may hold (`state::MAX_HEADS`).
 const MAX_HEADS: usize = state::MAX_HEADS as usize;
 
-/// The head boundaries, checked: a water material to hold, regions inside the domain, finite
-/// levels, schedule times increasing from 0.
+/// The head boundaries, checked: a level or a pressure, a water (level) or air (pressure)
+/// material to hold, gravity along -y for a level, regions inside the domain, finite values,
+/// schedule times increasing from 0.
 pub(super) fn heads(case: &CaseFile, materials: &[Material]) -> Check<Vec<HeadZone>> {
     if case.heads.len() > MAX_HEADS {
         return fail(
@@ -41,13 +47,35 @@ pub(super) fn heads(case: &CaseFile, materials: &[Material]) -> Check<Vec<HeadZo
     let mut zones: Vec<HeadZone> = Vec::new();
     for (k, spec) in case.heads.iter().enumerate() {
         let field = format!("heads[{k}]");
-        if !materials.iter().any(|m| m.phase == state::WATER) {
+        let (value, phase, key) = match (&spec.level, &spec.pressure) {
+            (Some(level), None) => (level, state::WATER, "level"),
+            (None, Some(pressure)) => (pressure, state::AIR, "pressure"),
+            (Some(_), Some(_)) => {
+                return fail(
+                    field,
+                    "give a `level` (water) or a `pressure` (air), not both",
+                );
+            }
+            (None, None) => {
+                return fail(
+                    field,
+                    "give a `level` (m: the water held at its hydrostatic pressure) or a \
+                     `pressure` (Pa: the air held at it)",
+                );
+            }
+        };
+        if !materials.iter().any(|m| m.phase == phase) {
+            let fluid = if phase == state::WATER {
+                "water"
+            } else {
+                "air"
+            };
             return fail(
-                field,
-                "a head zone holds water: the case has no water material",
+                format!("{field}.{key}"),
+                format!("a head zone with a {key} holds {fluid}: the case has no {fluid} material"),
             );
         }
-        if !(case.gravity[0] == 0.0 && case.gravity[1] < 0.0) {
+        if phase == state::WATER && !(case.gravity[0] == 0.0 && case.gravity[1] < 0.0) {
             return fail(
                 field,
                 format!(
@@ -70,20 +98,20 @@ pub(super) fn heads(case: &CaseFile, materials: &[Material]) -> Check<Vec<HeadZo
             );
         }
         check_inside(&format!("{field}.region"), min, max, &case.domain)?;
-        let schedule = match &spec.level {
+        let schedule = match value {
             LevelSpec::Constant(h) => vec![[0.0, *h]],
             LevelSpec::Schedule(points) => points.clone(),
         };
         if schedule.is_empty() {
             return fail(
-                format!("{field}.level"),
-                "give a level or [t, level] points",
+                format!("{field}.{key}"),
+                format!("give a {key} or [t, {key}] points"),
             );
         }
         for (p, &[t, h]) in schedule.iter().enumerate() {
-            let at = format!("{field}.level[{p}]");
+            let at = format!("{field}.{key}[{p}]");
             if !(t.is_finite() && h.is_finite() && t >= 0.0) {
-                return fail(at, format!("must be [t >= 0, level], got [{t}, {h}]"));
+                return fail(at, format!("must be [t >= 0, {key}], got [{t}, {h}]"));
             }
             if p > 0 && t <= schedule[p - 1][0] {
                 return fail(
@@ -100,6 +128,7 @@ pub(super) fn heads(case: &CaseFile, materials: &[Material]) -> Check<Vec<HeadZo
             min,
             max,
             schedule,
+            phase,
         });
     }
     Ok(zones)

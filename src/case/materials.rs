@@ -468,18 +468,6 @@ pub(super) fn materials(case: &CaseFile, body_regions: &[Region]) -> Check<Vec<M
         }
     }
     one_fluid_per_kind(&materials)?;
-    let soil = materials.iter().find(|m| m.kind == MaterialKind::Soil);
-    let air = materials.iter().find(|m| m.kind == MaterialKind::Air);
-    if let (Some(soil), Some(air)) = (soil, air) {
-        return fail(
-            format!("materials.{}.kind", air.name),
-            format!(
-                "air with soil (`{}`) is not available yet: its drag with the skeleton is not \
-                 modelled",
-                soil.name
-            ),
-        );
-    }
     Ok(materials)
 }
 

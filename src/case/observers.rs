@@ -8,7 +8,8 @@ use serde::Deserialize;
 use super::checks::{Check, check_inside, fail};
 use super::materials::id_of;
 use super::scene::{Material, Observer, Quantity};
-use super::schema::CaseFile;
+use super::schema::{CaseFile, Rect};
+use crate::observe::Select;
 use crate::state;
 
 /// Kind of an observer.
@@ -35,8 +36,9 @@ pub enum ObserverKind {
     /// particles whose plastic strain stays below `threshold`, their largest x in bands of
     /// height, fitted by a line.
     BlockEdge,
-    /// Specific discharge q = n (v_w - v_s) through the horizontal line at `y` across `span`
-    /// in a saturated soil, m/s, positive up.
+    /// Specific discharge q = n (v_f - v_s) of a pore fluid (`fluid`: a water or air material;
+    /// default every water, or every air where the case has no water) through the horizontal
+    /// line at `y` across `span` in a saturated soil, m/s, positive up.
     DarcyFlux,
     /// Mean rise of a soil's surface across `span` since t = 0, m.
     Heave,
@@ -54,6 +56,12 @@ pub enum ObserverKind {
     /// Perimeter of the circle of a material's area over the length of its outline (the level
     /// 1/2 of its volume fraction): 1 for a disc, less for any other shape.
     Circularity,
+    /// Volume of the air in the pores of a saturated soil (`material`) inside `region`, m^3
+    /// per metre of depth: each air particle within the soil (its soil cover at least 1/2)
+    /// counts its volume times the soil's porosity there.
+    GasVolume,
+    /// The gas volume over the pore volume of the soil (`material`) inside `region`.
+    GasSaturation,
 }
 
 /// An observer as written in the case.
@@ -79,6 +87,10 @@ pub struct ObserverSpec {
     /// [x0, x1] of a `darcy_flux`, `gradient` or `heave` observer, m (default the material's
     /// extent at t = 0).
     pub span: Option<[f64; 2]>,
+    /// The region of a `gas_volume` or `gas_saturation` observer, m.
+    pub region: Option<Rect>,
+    /// The pore fluid of a `darcy_flux` observer (a material name).
+    pub fluid: Option<String>,
     /// Head zones of a `head_loss` observer (their names).
     pub upstream: Option<String>,
     pub downstream: Option<String>,
@@ -101,6 +113,8 @@ fn observer_kind_name(kind: ObserverKind) -> &'static str {
         ObserverKind::CentroidY => "centroid_y",
         ObserverKind::RiseVelocity => "rise_velocity",
         ObserverKind::Circularity => "circularity",
+        ObserverKind::GasVolume => "gas_volume",
+        ObserverKind::GasSaturation => "gas_saturation",
     }
 }
 
@@ -309,9 +323,33 @@ pub(super) fn observers(case: &CaseFile, materials: &[Material]) -> Check<Vec<Ob
                 })?;
                 let x = case.domain.min[0];
                 check_inside(&format!("{field}.y"), [x, y], [x, y], &case.domain)?;
+                let fluid = match &spec.fluid {
+                    Some(f) => match id_of(materials, f) {
+                        Some(id) if materials[id as usize].phase != state::SOIL => {
+                            Select::Material(id)
+                        }
+                        Some(_) => {
+                            return fail(
+                                format!("{field}.fluid"),
+                                format!("`{f}` is a soil: name a water or air material"),
+                            );
+                        }
+                        None => {
+                            return fail(
+                                format!("{field}.fluid"),
+                                format!("unknown material `{f}`"),
+                            );
+                        }
+                    },
+                    None if materials.iter().any(|m| m.phase == state::WATER) => {
+                        Select::Phase(state::WATER)
+                    }
+                    None => Select::Phase(state::AIR),
+                };
                 Observer::DarcyFlux {
                     name: named("darcy_flux")?,
                     material,
+                    fluid,
                     y,
                     span: span()?,
                 }
@@ -355,12 +393,21 @@ pub(super) fn observers(case: &CaseFile, materials: &[Material]) -> Check<Vec<Ob
                                 .to_string(),
                         )
                     })?;
-                    (case.heads.iter().position(|h| h.name == zone)).ok_or_else(|| {
+                    let at = (case.heads.iter().position(|h| h.name == zone)).ok_or_else(|| {
                         (
                             format!("{field}.{key}"),
                             format!("no head zone is named `{zone}`"),
                         )
-                    })
+                    })?;
+                    if case.heads[at].level.is_none() {
+                        return Err((
+                            format!("{field}.{key}"),
+                            format!(
+                                "`{zone}` holds air at a pressure: a head loss is between levels"
+                            ),
+                        ));
+                    }
+                    Ok(at)
                 };
                 Observer::HeadLoss {
                     name: named("head_loss")?,
@@ -380,6 +427,37 @@ pub(super) fn observers(case: &CaseFile, materials: &[Material]) -> Check<Vec<Ob
                 name: named("circularity")?,
                 material: material_id(true)?.expect("required"),
             },
+            ObserverKind::GasVolume | ObserverKind::GasSaturation => {
+                let kind = observer_kind_name(spec.kind);
+                let material = soil_id(true)?;
+                let Some(Rect { min, max }) = spec.region else {
+                    return fail(
+                        format!("{field}.region"),
+                        format!("missing: a {kind} observer needs the region it reads"),
+                    );
+                };
+                if !(0..2).all(|d| min[d].is_finite() && max[d].is_finite() && min[d] < max[d]) {
+                    return fail(
+                        format!("{field}.region"),
+                        format!("must have min < max, got {min:?} .. {max:?}"),
+                    );
+                }
+                check_inside(&format!("{field}.region"), min, max, &case.domain)?;
+                let name = named(kind)?;
+                if spec.kind == ObserverKind::GasVolume {
+                    Observer::GasVolume {
+                        name,
+                        material,
+                        region: [min, max],
+                    }
+                } else {
+                    Observer::GasSaturation {
+                        name,
+                        material,
+                        region: [min, max],
+                    }
+                }
+            }
         };
         let misplaced = [
             (
@@ -406,6 +484,19 @@ pub(super) fn observers(case: &CaseFile, materials: &[Material]) -> Check<Vec<Ob
                 "between",
                 spec.between.is_some(),
                 matches!(spec.kind, ObserverKind::Gradient),
+            ),
+            (
+                "region",
+                spec.region.is_some(),
+                matches!(
+                    spec.kind,
+                    ObserverKind::GasVolume | ObserverKind::GasSaturation
+                ),
+            ),
+            (
+                "fluid",
+                spec.fluid.is_some(),
+                matches!(spec.kind, ObserverKind::DarcyFlux),
             ),
             (
                 "upstream",

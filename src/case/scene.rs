@@ -52,7 +52,11 @@ impl Material {
     }
 }
 
-/// The drag of Eq. (7) in a scene where soils and water exchange it: one coefficient, of the
+/// The density and viscosity of the water a hydraulic conductivity is measured with (20 C), kg/m^3
+/// and Pa s: the drag's reference where a soil's pores hold only air.
+pub const CONDUCTIVITY_WATER: (f64, f64) = (1000.0, 1.0e-3);
+
+/// The drag of Eq. (7) in a scene where soils and fluids exchange it: one coefficient, of the
 /// first water through the first saturated soil, and each material's factor to it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DragReference {
@@ -252,6 +256,8 @@ pub enum Observer {
         name: String,
         /// The saturated soil (its material id).
         material: u32,
+        /// The pore fluid whose flux it reads.
+        fluid: crate::observe::Select,
         y: f64,
         span: Option<[f64; 2]>,
     },
@@ -285,6 +291,18 @@ pub enum Observer {
         name: String,
         material: u32,
     },
+    GasVolume {
+        name: String,
+        /// The saturated soil (its material id).
+        material: u32,
+        /// [min, max] corners, m.
+        region: [[f64; 2]; 2],
+    },
+    GasSaturation {
+        name: String,
+        material: u32,
+        region: [[f64; 2]; 2],
+    },
 }
 
 impl Observer {
@@ -305,7 +323,9 @@ impl Observer {
             | Observer::HeadLoss { name, .. }
             | Observer::CentroidY { name, .. }
             | Observer::RiseVelocity { name, .. }
-            | Observer::Circularity { name, .. } => name,
+            | Observer::Circularity { name, .. }
+            | Observer::GasVolume { name, .. }
+            | Observer::GasSaturation { name, .. } => name,
         }
     }
 
@@ -342,15 +362,18 @@ const VISCOUS_DT: f64 = 0.0625;
 /// intervals falls short of a breakpoint by rounding.
 const BREAK_TOLERANCE: f64 = 1e-9;
 
-/// A head boundary: the water in `min..max` held at rho_w |g| (level(t) - y) (`hold_heads`).
+/// A head boundary (`hold_heads`): the water in `min..max` held at rho_w |g| (level(t) - y),
+/// or the air in it at p(t) + rho_a g . (x - min).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeadZone {
     pub name: String,
     pub min: [f64; 2],
     pub max: [f64; 2],
-    /// [t, level] points, times increasing: joined linearly, held before the first and after
-    /// the last (one point for a constant level).
+    /// [t, level] (water, m) or [t, pressure] (air, Pa) points, times increasing: joined
+    /// linearly, held before the first and after the last (one point for a constant value).
     pub schedule: Vec<[f64; 2]>,
+    /// The phase it holds: `state::WATER` (a level) or `AIR` (a pressure).
+    pub phase: u32,
 }
 
 impl HeadZone {
@@ -516,26 +539,30 @@ impl Scene {
         (self.particles[self.wall_count..].iter()).any(|p| Some(p.tag) == tag)
     }
 
-    /// Whether its soil and water exchange the drag of Eq. (7): a saturated soil (one with
-    /// porosity, conductivity and grain density) and water particles.
+    /// Whether its soil and pore fluids exchange the drag of Eq. (7): a saturated soil (one
+    /// with porosity, conductivity and grain density) and water or air particles.
     pub fn drag(&self) -> bool {
         self.drag_reference().is_some()
     }
 
-    /// The drag's reference where soil and water exchange it: the first saturated soil with
-    /// particles and the first water with particles.
+    /// The drag's reference where soil and fluids exchange it: the first saturated soil with
+    /// particles and the first water with particles, else (a soil whose pores hold only air)
+    /// the water that defines a hydraulic conductivity, 1000 kg/m^3 and 1.0e-3 Pa s.
     pub fn drag_reference(&self) -> Option<DragReference> {
         let present = |m: &&Material| self.has_material(m.id);
-        let water = (self.materials.iter())
-            .filter(present)
-            .find(|m| m.phase == WATER)?;
         let soil =
             (self.materials.iter().filter(present)).find_map(|m| m.soil.and_then(|s| s.seepage))?;
+        let water = (self.materials.iter().filter(present)).find(|m| m.phase == WATER);
+        let (rho_w, mu_w) = match water {
+            Some(w) => (w.rho0, w.pore_viscosity()),
+            None if self.has_phase(AIR) => (CONDUCTIVITY_WATER.0, CONDUCTIVITY_WATER.1),
+            None => return None,
+        };
         let g = self.gravity[0].hypot(self.gravity[1]);
         Some(DragReference {
-            coefficient: soil.drag(water.rho0, g),
-            rho_w: water.rho0,
-            mu_w: water.pore_viscosity(),
+            coefficient: soil.drag(rho_w, g),
+            rho_w,
+            mu_w,
             k_ref: soil.conductivity,
             g,
         })
@@ -614,6 +641,7 @@ mod tests {
             min: [0.0; 2],
             max: [1.0; 2],
             schedule: vec![[0.2, 1.0], [0.3, 1.5], [0.5, 1.5]],
+            phase: crate::state::WATER,
         };
         assert_eq!(zone.level_at(0.0), (1.0, 0.0));
         let (level, rate) = zone.level_at(0.25);

@@ -1,5 +1,5 @@
-//! CPU twin of `shaders/drag.wgsl`: the pairwise implicit soil-water drag of Eq. (7), its
-//! neighbour loops in lanes (`lanes.rs`).
+//! CPU twin of `shaders/drag.wgsl`: the pairwise implicit drag of Eq. (7) between the soil and
+//! its pore fluids (water and air), its neighbour loops in lanes (`lanes.rs`).
 
 use rayon::prelude::*;
 
@@ -9,14 +9,15 @@ use super::lanes::{
     lane_sum, lanes,
 };
 use crate::kernel::{Support, dot, kernel_w_of};
-use crate::state::{Params, Particle, SOIL, WATER, phase_of};
+use crate::state::{AIR, Params, Particle, SOIL, WATER, phase_of};
 
-/// The partner phase of a drag pair of a particle's tag: water for soil, soil for water.
-fn partner(tag: u32) -> Option<u32> {
+/// The phases a particle of `tag` exchanges drag with, as a mask of bits `1 << phase`: the
+/// fluids (water and air) for soil, soil for a fluid, none (0) for walls and removed particles.
+pub fn partners(tag: u32) -> u32 {
     match phase_of(tag) {
-        SOIL => Some(WATER),
-        WATER => Some(SOIL),
-        _ => None,
+        SOIL => (1 << WATER) | (1 << AIR),
+        WATER | AIR => 1 << SOIL,
+        _ => 0,
     }
 }
 
@@ -42,26 +43,29 @@ pub fn resistivity(p: &Particle, params: &Params) -> f32 {
 }
 
 /// V_j W_ij of the lanes of the chunk at `k0` (a row ending at `end`) for a particle at `pos`,
-/// the lanes outside the row, the support or `phase` (every material of it) zero: bit for bit
-/// the scalar `volume_weight` of each pair.
+/// the lanes outside the row, the support or the phases of `mask` (bits `1 << phase`, every
+/// material of them) zero: bit for bit the scalar `volume_weight` of each pair.
 #[inline(always)]
 fn volume_weights<const WENDLAND: bool>(
     view: &CellView,
     k0: usize,
     end: usize,
     pos: [f32; 2],
-    phase: u32,
+    mask: u32,
     sup: &Support,
     norm: f32,
 ) -> Lanes {
     let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
-    let (vol, ph) = (lanes(&view.vol, k0), lanes(&view.tag, k0).map(phase_of));
+    let (vol, bit) = (
+        lanes(&view.vol, k0),
+        lanes(&view.tag, k0).map(|t| 1 << phase_of(t)),
+    );
     let in_row = (end - k0) as u32;
     let mut out = [0.0f32; LANES];
     for l in 0..LANES {
         let r = [pos[0] - x[l], pos[1] - y[l]];
         let r2 = dot(r, r);
-        let keep = ((l as u32) < in_row) & (r2 < sup.support2) & (ph[l] == phase);
+        let keep = ((l as u32) < in_row) & (r2 < sup.support2) & (bit[l] & mask != 0);
         let w = vol[l] * kernel_w_of::<WENDLAND>(r2.sqrt(), sup.h, norm);
         out[l] = if keep { w } else { 0.0 };
     }
@@ -113,19 +117,19 @@ impl LaneLoop for DragLoop {
         let norm = params.kernel_norm;
         let mut acc = [[[0.0f32; LANES]; 2]; N];
         let mut pis = [Particle::default(); N];
-        // The layer each sum runs over: i's own, or its partner's (none: an empty sum).
-        let mut target = [u32::MAX; N];
+        // The phases each sum runs over: i's own, or its partners' (none: an empty sum).
+        let mut target = [0u32; N];
         let mut inv_own = [0.0f32; N];
         let mut res = [0.0f32; N];
         for q in 0..N {
             pis[q] = particles[ids[q]];
             res[q] = resistivity(&pis[q], params);
             inv_own[q] = 1.0 / own.get(ids[q]).copied().unwrap_or(0.0);
+            let mask = partners(pis[q].tag);
             target[q] = match self {
-                DragLoop::Own => partner(pis[q].tag).map(|_| pis[q].phase()),
-                _ => partner(pis[q].tag),
-            }
-            .unwrap_or(u32::MAX);
+                DragLoop::Own if mask != 0 => 1 << pis[q].phase(),
+                _ => mask,
+            };
         }
         for_cell_chunks(
             cell,
@@ -135,8 +139,8 @@ impl LaneLoop for DragLoop {
             #[inline(always)]
             |k0, end| {
                 for q in 0..N {
-                    // Neither soil nor water: an empty sum (and M_i may be zero).
-                    if target[q] == u32::MAX {
+                    // Neither soil nor a fluid: an empty sum (and M_i may be zero).
+                    if target[q] == 0 {
                         continue;
                     }
                     let i = ids[q];
@@ -187,21 +191,21 @@ fn resistivities_vary(params: &Params) -> bool {
     (params.materials.iter()).any(|m| m.resistivity != 1.0 || m.kozeny_solid > 0.0)
 }
 
-/// M_i = sum_j V_j W_ij over each soil and water particle's own layer, every material of its
+/// M_i = sum_j V_j W_ij over each soil and fluid particle's own layer, every material of its
 /// phase (itself included).
 pub fn own_volume_sum(s: &mut State) {
     if s.buf.control.dt == 0.0 {
         return;
     }
     for (i, [own, _]) in lane_results(s, Fields::Drag, DragLoop::Own) {
-        if partner(s.buf.particles[i].tag).is_some() {
+        if partners(s.buf.particles[i].tag) != 0 {
             s.buf.own_volume[i] = own;
         }
     }
 }
 
 /// beta_i = C R_i sum_j R_j V_j W_ij / max(M_i, M_j) / rho_i (R the `resistivity`) over each
-/// soil and water particle's partners.
+/// soil and fluid particle's partners.
 pub fn drag_coefficient(s: &mut State) {
     if s.buf.control.dt == 0.0 {
         return;
@@ -212,8 +216,8 @@ pub fn drag_coefficient(s: &mut State) {
     // Every particle of the range gets a rate: zero unless the lane loop gives one.
     let b = &mut s.buf;
     b.drag_rate[b.dispatch.range()].fill(0.0);
-    for (i, [partners, _]) in rates {
-        b.drag_rate[i] = c * partners / b.particles[i].rho;
+    for (i, [sum, _]) in rates {
+        b.drag_rate[i] = c * sum / b.particles[i].rho;
     }
 }
 
@@ -235,7 +239,7 @@ pub fn drag(s: &mut State) {
     }
 }
 
-/// v += dv for every soil and water particle.
+/// v += dv for every soil and fluid particle.
 pub fn commit_drag(s: &mut State) {
     let b = &mut s.buf;
     if b.control.dt == 0.0 {
@@ -246,7 +250,7 @@ pub fn commit_drag(s: &mut State) {
         .par_iter_mut()
         .zip(b.drag_dv[span].par_iter())
         .for_each(|(p, dv)| {
-            if partner(p.tag).is_some() {
+            if partners(p.tag) != 0 {
                 p.vel[0] += dv[0];
                 p.vel[1] += dv[1];
             }

@@ -1,18 +1,21 @@
 //! CPU twin of `shaders/heads.wgsl`: the water in each head zone held at the hydrostatic
-//! pressure of its level, with the mass that fills its volume at that density.
+//! pressure of its level (the air in an air zone at its pressure), with the mass that fills its
+//! volume at that density.
 
 use super::{State, simd};
 use crate::kernel::{Support, dot, eos_density, for_neighbours, kernel_w};
-use crate::state::{Head, WATER, is_wall};
+use crate::state::{AIR, Head, is_fluid, is_wall};
 
-/// The first head zone that holds `pos`, if any.
-pub fn zone_of(zones: &[Head], pos: [f32; 2]) -> Option<&Head> {
-    (zones.iter()).find(|z| (0..2).all(|k| pos[k] >= z.min[k] && pos[k] <= z.max[k]))
+/// The first head zone of `phase` that holds `pos`, if any.
+pub fn zone_of(zones: &[Head], phase: u32, pos: [f32; 2]) -> Option<&Head> {
+    (zones.iter())
+        .find(|z| z.phase == phase && (0..2).all(|k| pos[k] >= z.min[k] && pos[k] <= z.max[k]))
 }
 
-/// p = rho_w |g| (level + rate elapsed - y), at least 0, its density, and the mass
-/// rho_w lattice_sum / sum_j W_ij (water and walls), for the water in each head zone (the
-/// first zone that holds a particle).
+/// p = rho_w |g| (level + rate elapsed - y), at least 0, for the water in a water zone, p =
+/// level + rate elapsed + rho_a g . (x - min) for the air in an air zone (the first zone of its
+/// phase that holds a particle); its density, and the mass rho_0 lattice_sum / sum_j W_ij (its
+/// fluid and walls).
 pub fn hold_heads(s: &mut State) {
     let b = &mut s.buf;
     if b.control.dt == 0.0 {
@@ -26,23 +29,29 @@ pub fn hold_heads(s: &mut State) {
     let span = b.dispatch.range();
     let held = simd::par_map(span.clone(), |i| {
         let pi = src[i];
-        if pi.phase() != WATER {
+        let phase = pi.phase();
+        if !is_fluid(phase) {
             return None;
         }
-        let z = zone_of(zones, pi.pos)?;
+        let z = zone_of(zones, phase, pi.pos)?;
         let mat = &params.materials[pi.material() as usize];
         let mut sum_w = 0.0f32;
         for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
             let pj = &src[j];
             let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
             let r2 = dot(r, r);
-            if (pj.phase() == WATER || is_wall(pj.phase())) && r2 < sup.support2 {
+            if (pj.phase() == phase || is_wall(pj.phase())) && r2 < sup.support2 {
                 sum_w += kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel);
             }
         });
         let level = z.level + z.rate * control.elapsed;
         let pb = params.background_pressure;
-        let pressure = (mat.rho0 * g * (level - pi.pos[1])).max(0.0) + pb;
+        let pressure = if phase == AIR {
+            let rise = [pi.pos[0] - z.min[0], pi.pos[1] - z.min[1]];
+            level + mat.rho0 * dot(params.gravity, rise)
+        } else {
+            (mat.rho0 * g * (level - pi.pos[1])).max(0.0)
+        } + pb;
         let rho = eos_density(pressure, mat, pb);
         Some((rho, pressure, mat.rho0 * z.lattice_sum / sum_w))
     });
