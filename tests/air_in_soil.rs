@@ -6,7 +6,7 @@ mod common;
 use sph3::Simulation;
 use sph3::case::Quantity;
 use sph3::observe::{Select, observed, probe};
-use sph3::state::{AIR, Particle, SOIL};
+use sph3::state::{AIR, Particle, SOIL, Soil, WATER};
 
 const G: f64 = 9.81;
 
@@ -102,6 +102,104 @@ fn air_flows_through_dry_sand_by_darcys_law() {
         assert!(
             sand_speed < 0.1 * q,
             "{backend:?}: the sand moves at {sand_speed:e} m/s"
+        );
+    }
+}
+
+/// Dry sand over saturated sand, the water table 0.08 m below the surface
+/// (`cases/unsaturated_ground.json`), at t = 0.3 s: sigma'_yy against gamma_d z above the table
+/// and gamma_d z_w + gamma' (z - z_w) below, every particle 4h clear of the walls and the floor
+/// (2h of the surface) within 2 % of the stress at the floor and each row's mean within 2 % of
+/// its own; the pore water at rest (below 1e-4 m/s) under its hydrostatic pressure, the sand
+/// still. Nearer the no-slip walls the dry sand hangs on them (up to 7.5 % of the floor's
+/// stress beside the walls under the surface, 2.5 % above the floor: printed), as a single
+/// soil does.
+#[test]
+fn unsaturated_ground_rests_under_its_dry_and_buoyant_weight() {
+    let scene = common::case_with("unsaturated_ground", |_| {});
+    let (width, depth, table) = (0.2, 0.2, 0.12);
+    let sand = scene.first_of(SOIL).unwrap();
+    let s = sand.soil.and_then(|s| s.seepage).unwrap();
+    let rho_w = scene.first_of(WATER).unwrap().rho0;
+    let gamma_d = (1.0 - s.porosity) * s.grain_density * G;
+    let gamma_b = (1.0 - s.porosity) * (s.grain_density - rho_w) * G;
+    let expected = |y: f64| {
+        let z = depth - y;
+        let z_w = depth - table;
+        if z <= z_w {
+            gamma_d * z
+        } else {
+            gamma_d * z_w + gamma_b * (z - z_w)
+        }
+    };
+    let base = expected(0.0);
+    common::assert_gpu_window(&scene, 0.01, "unsaturated ground", base, (G * depth).sqrt());
+    let reach = 2.0 * scene.h;
+    for backend in common::validation_backends() {
+        let mut sim = Simulation::new(scene.clone(), backend).unwrap();
+        sim.advance_to(0.3)
+            .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
+        let state = sim.snapshot().unwrap();
+        let ps = &state.particles;
+        let soil = state.records::<Soil>().unwrap();
+        // The body 4h clear of the walls and the floor, and the band between 2h and 4h of them.
+        let (mut worst, mut band) = (0.0f64, 0.0f64);
+        let mut rows: std::collections::BTreeMap<i64, (f64, f64)> = Default::default();
+        for (p, rec) in ps.iter().zip(soil) {
+            let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
+            let clear = |d: f64| x >= d && x <= width - d && y >= d && y <= depth - reach;
+            if p.phase() != SOIL || !clear(reach) {
+                continue;
+            }
+            let sigma = -rec.stress[1] as f64;
+            let off = (sigma - expected(y)).abs() / base;
+            if !clear(2.0 * reach) {
+                band = band.max(off);
+                continue;
+            }
+            worst = worst.max(off);
+            let row = rows.entry((y / scene.dx).floor() as i64).or_default();
+            (row.0, row.1) = (row.0 + sigma, row.1 + expected(y));
+        }
+        let row_worst = (rows.values())
+            .map(|(got, want)| (got / want - 1.0).abs())
+            .fold(0.0, f64::max);
+        let water = top_speed(ps, WATER);
+        let sand_speed = top_speed(ps, SOIL);
+        let p_w = probe(
+            &scene,
+            ps,
+            Select::Phase(WATER),
+            Quantity::Pressure,
+            [0.1, 0.06],
+        );
+        let p_static = rho_w * G * (table - 0.06);
+        eprintln!(
+            "{backend:?}: sigma'_yy off by at most {:.2} % of the floor's {base:.0} Pa, rows by \
+             at most {:.2} % of their own (between 2h and 4h of the walls and the floor: {:.2} \
+             %); pore pressure 0.06 m up {p_w:.1} Pa (hydrostatic \
+             {p_static:.1}); water at most {water:.2e} m/s, sand {sand_speed:.2e} m/s",
+            100.0 * worst,
+            100.0 * row_worst,
+            100.0 * band,
+        );
+        assert!(rows.len() > 20, "{} rows checked", rows.len());
+        assert!(worst <= 0.02, "{backend:?}: sigma'_yy off by {worst:.4}");
+        assert!(
+            row_worst <= 0.02,
+            "{backend:?}: a row off by {row_worst:.4}"
+        );
+        assert!(
+            water < 1e-4,
+            "{backend:?}: the pore water flows at {water} m/s"
+        );
+        assert!(
+            sand_speed < 1e-3 * (G * depth).sqrt(),
+            "{backend:?}: the sand creeps at {sand_speed} m/s"
+        );
+        assert!(
+            (p_w - p_static).abs() <= 0.02 * p_static,
+            "{backend:?}: pore pressure {p_w} Pa"
         );
     }
 }

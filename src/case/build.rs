@@ -200,7 +200,8 @@ fn bodies(
         }
         let stiffness = mat.rho0 * mat.c0 * mat.c0 / 7.0;
         // The weight the skeleton carries: a saturated soil in a scene with water is taken as
-        // submerged, its effective stress from the buoyant density (1 - n) (rho_s - rho_w).
+        // submerged, its effective stress from the buoyant density (1 - n) (rho_s - rho_w);
+        // where no water shares its site (above a water table) `dry_above` adds the rest.
         let water = materials.iter().find(|m| m.kind == MaterialKind::Water);
         let weight_density = match (mat.soil.and_then(|m| m.seepage), water) {
             (Some(s), Some(w)) => mat.rho0 * (1.0 - s.buoyancy(w.rho0)),
@@ -270,6 +271,7 @@ fn bodies(
                     syy: own_syy,
                     pos,
                     per_area: weight_density * dx,
+                    lost_to_buoyancy: (mat.rho0 - weight_density) * dx,
                     below: geostatic.then_some((top, model.k0)),
                 });
             }
@@ -286,6 +288,7 @@ fn bodies(
         }
     }
     overburden(&weights, dx, -case.gravity[1], out, &mut stresses);
+    dry_above(&weights, dx, -case.gravity[1], out, &mut stresses);
     Ok(stresses)
 }
 
@@ -299,6 +302,9 @@ struct Weight {
     pos: [f64; 2],
     /// Its weight density (buoyant where submerged) times dx, kg/m^2.
     per_area: f64,
+    /// What buoyancy took from that where submerged, rho_0 dx - per_area (0 for a dry soil or
+    /// a scene without water), kg/m^2.
+    lost_to_buoyancy: f64,
     /// A geostatic particle's body's top and K0.
     below: Option<(f64, f64)>,
 }
@@ -333,6 +339,68 @@ fn overburden(
             continue;
         }
         let syy = w.syy - g * above;
+        let sxx = k0 * syy;
+        stresses[w.stress] = [sxx as f32, syy as f32, 0.0, sxx as f32];
+        particles[w.particle].p = (-(sxx + syy + sxx) / 3.0) as f32;
+    }
+}
+
+/// Unsaturated ground: a saturated soil's site that no water shares (above a water table, or
+/// pores of air) carries the weight buoyancy took off it. Adds to each geostatic soil particle
+/// g times what the dry sites above it in its lattice column lost to buoyancy (its own site
+/// half), to its sigma_yy, K0 times it to sigma_xx and sigma_zz, and its mean to its pressure:
+/// sigma'_v = gamma_d z above the table and gamma_d z_w + gamma' (z - z_w) below. Ground under
+/// water throughout keeps its stress to the bit.
+fn dry_above(
+    weights: &[Weight],
+    dx: f64,
+    g: f64,
+    particles: &mut [Particle],
+    stresses: &mut [[f32; 4]],
+) {
+    let site = |pos: [f32; 2]| {
+        (
+            (pos[0] as f64 / dx).floor() as i64,
+            (pos[1] as f64 / dx).floor() as i64,
+        )
+    };
+    let wet: std::collections::HashSet<(i64, i64)> = (particles.iter())
+        .filter(|p| p.phase() == crate::state::WATER)
+        .map(|p| site(p.pos))
+        .collect();
+    // Each column's dry sites: their height and the weight buoyancy took from them.
+    let mut columns: std::collections::HashMap<i64, Vec<(f64, f64)>> = Default::default();
+    let mut dry = vec![false; weights.len()];
+    for (k, w) in weights.iter().enumerate() {
+        let p = &particles[w.particle];
+        if w.lost_to_buoyancy > 0.0 && !wet.contains(&site(p.pos)) {
+            dry[k] = true;
+            let column = (w.pos[0] / dx).floor() as i64;
+            columns
+                .entry(column)
+                .or_default()
+                .push((w.pos[1], w.lost_to_buoyancy));
+        }
+    }
+    if columns.is_empty() {
+        return;
+    }
+    for (k, w) in weights.iter().enumerate() {
+        let Some((_, k0)) = w.below else { continue };
+        let column = (w.pos[0] / dx).floor() as i64;
+        let above: f64 = (columns.get(&column).into_iter().flatten())
+            .filter(|(y, _)| *y > w.pos[1])
+            .map(|(_, lost)| lost)
+            .sum::<f64>()
+            + if dry[k] {
+                0.5 * w.lost_to_buoyancy
+            } else {
+                0.0
+            };
+        if above == 0.0 {
+            continue;
+        }
+        let syy = stresses[w.stress][1] as f64 - g * above;
         let sxx = k0 * syy;
         stresses[w.stress] = [sxx as f32, syy as f32, 0.0, sxx as f32];
         particles[w.particle].p = (-(sxx + syy + sxx) / 3.0) as f32;
