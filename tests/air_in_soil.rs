@@ -41,10 +41,11 @@ fn top_speed(ps: &[Particle], phase: u32) -> f64 {
 /// pressure diffuses through the column in about 0.1 s): the air's flux within 2 % of Darcy's
 /// law with the air's viscosity and the sand's intrinsic permeability, q_a = K (-dp/dy -
 /// rho_a g) / mu_a, the pressure gradient fitted across the sand clear of the held air and the
-/// surface by 2h (read with water's conductivity, Eq. (7) would give 56 times less). The sand
-/// carries about 0.96 of the 100 Pa held (the rest is lost where the held air meets the free,
-/// as the water's inlet loses its 5 %), printed beside the nominal K dp / (mu_a L). The pores
-/// stay full of air (gas saturation 1) and the sand at rest.
+/// surface by 2h (Eq. (7) read with water's k and the air's density, rho_a g / k, would make
+/// the drag 15 times too weak). The sand carries about 0.96 of the 100 Pa held (the rest is
+/// lost where the held air meets the free, as the water's inlet loses its 5 %), printed beside
+/// the nominal K dp / (mu_a L). The pores stay full of air (gas saturation 1) and the sand at
+/// rest.
 #[test]
 fn air_flows_through_dry_sand_by_darcys_law() {
     let scene = common::case_with("air_through_sand", |_| {});
@@ -201,5 +202,71 @@ fn unsaturated_ground_rests_under_its_dry_and_buoyant_weight() {
             (p_w - p_static).abs() <= 0.02 * p_static,
             "{backend:?}: pore pressure {p_w} Pa"
         );
+    }
+}
+
+/// Gas spread through the sand (`cases/trapped_gas.json`: air on 0.131 of the pore sites of a
+/// region of the sand, evenly): the gas observers read on the start, where every soil particle
+/// has its reference porosity n0 and every air particle lies inside the sand. `gas_volume` is
+/// n0 m / rho summed over the air particles in the region, `gas_saturation` that over n0 m / rho
+/// of the soil particles there (0.099 for the case), both to rounding; no two air particles are
+/// side by side.
+#[test]
+fn gas_observers_read_the_air_in_the_pores() {
+    let scene = common::case_with("trapped_gas", |_| {});
+    let n0 = scene
+        .first_of(SOIL)
+        .unwrap()
+        .soil
+        .unwrap()
+        .seepage
+        .unwrap()
+        .porosity;
+    let (t, dx) = (0.0, scene.dx);
+    let state = sph3::Snapshot {
+        particles: scene.particles.clone(),
+        records: scene.records.clone(),
+    };
+    let region = |p: &Particle| {
+        let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
+        (0.0..=0.05).contains(&x) && (0.02..=0.15).contains(&y)
+    };
+    // The volumes m / rho of each phase's particles in the region (the gas compressed by the
+    // water's weight above it).
+    let volume_of = |phase| {
+        (scene.particles.iter())
+            .filter(|p| p.phase() == phase && region(p))
+            .map(|p| (p.mass / p.rho) as f64)
+            .sum::<f64>()
+    };
+    let (gas, soil) = (volume_of(AIR), volume_of(SOIL));
+    let volume = observed(&scene, &state, t, "gas_volume").unwrap();
+    let saturation = observed(&scene, &state, t, "gas_saturation").unwrap();
+    eprintln!(
+        "air {:.1} sites among {:.1}: gas volume {volume:.4e} m^2 (n0 V: {:.4e}), saturation \
+         {saturation:.4}",
+        gas / (dx * dx),
+        soil / (dx * dx),
+        gas * n0
+    );
+    assert!(gas > 20.0 * dx * dx, "{gas} m^2 of air particles");
+    assert!(
+        (volume / (gas * n0) - 1.0).abs() < 1e-5,
+        "gas volume {volume}"
+    );
+    assert!(
+        (saturation / (gas / soil) - 1.0).abs() < 1e-5,
+        "saturation {saturation}"
+    );
+    assert!((saturation - 0.1).abs() < 0.01, "saturation {saturation}");
+    let airs: Vec<[f32; 2]> = (scene.particles.iter())
+        .filter(|p| p.phase() == AIR)
+        .map(|p| p.pos)
+        .collect();
+    for (k, a) in airs.iter().enumerate() {
+        for b in &airs[k + 1..] {
+            let d = ((a[0] - b[0]) as f64).hypot((a[1] - b[1]) as f64);
+            assert!(d > 1.01 * dx, "air particles {a:?} and {b:?} side by side");
+        }
     }
 }

@@ -146,6 +146,25 @@ fn typos_and_bad_kinds_are_named() {
     assert_mentions(&msg, &["run", "end_tme"]);
     let msg = error_after(|v| v["materials"]["water"]["kind"] = serde_json::json!("lava"));
     assert_mentions(&msg, &["materials.water.kind", "lava"]);
+    // Head zones: a level or a pressure, the fluid each holds.
+    let msg = error_in("darcy_column", |v| {
+        v["heads"][0]["pressure"] = serde_json::json!(100.0)
+    });
+    assert_mentions(&msg, &["heads[0]", "not both"]);
+    let msg = error_in("darcy_column", |v| {
+        let zone = v["heads"][0].as_object_mut().unwrap();
+        zone.remove("level");
+        zone.insert("pressure".into(), serde_json::json!(100.0));
+    });
+    assert_mentions(&msg, &["heads[0].pressure", "holds air", "no air material"]);
+    let msg = error_in("air_through_sand", |v| {
+        v["observers"][7].as_object_mut().unwrap().remove("region");
+    });
+    assert_mentions(&msg, &["observers[7].region", "missing"]);
+    let msg = error_in("air_through_sand", |v| {
+        v["observers"][0]["fluid"] = serde_json::json!("sand")
+    });
+    assert_mentions(&msg, &["observers[0].fluid", "is a soil"]);
     let msg = error_after(|v| v["run"]["cfl"] = serde_json::json!(4.5));
     assert_mentions(&msg, &["run.cfl", "4.5"]);
     let msg = error_after(|v| v["bodies"][0]["velocity"] = serde_json::json!([1.0]));

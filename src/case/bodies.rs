@@ -25,6 +25,10 @@ pub struct BodySpec {
     /// Initial velocity of every particle of the body, m/s (default at rest).
     #[serde(default)]
     pub velocity: [f64; 2],
+    /// The share of its free lattice sites a fluid body fills, spread evenly (0 < share <= 1,
+    /// default 1): an air body with a share inside a saturated soil is gas spread through the
+    /// pores as bubbles of a site, the sites it leaves free to the bodies after it.
+    pub share: Option<f64>,
 }
 
 /// The particle spacing dx and smoothing length h, checked against the domain.

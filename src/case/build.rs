@@ -39,10 +39,31 @@ struct Filler<'a> {
     progress: &'a mut dyn FnMut(u64),
 }
 
+/// Whether the lattice site `(i, j)` is among the `share` of sites a body with that share
+/// fills: the 2D Kronecker sequence frac(1/2 + i a1 + j a2) (Roberts' R2 constants) below the
+/// share, which spreads them evenly (no two sites side by side below a share of 0.24, none
+/// above and below each other below 0.43).
+fn in_share((i, j): (i64, i64), share: f64) -> bool {
+    const A1: f64 = 0.754_877_666_246_692_7;
+    const A2: f64 = 0.569_840_290_998_053_2;
+    share >= 1.0 || (0.5 + i as f64 * A1 + j as f64 * A2).rem_euclid(1.0) < share
+}
+
 impl Filler<'_> {
-    fn visit(&mut self, region: &Region, layers: Layers, mut site: impl FnMut([f64; 2])) {
+    /// Calls `site` for each free site of `region` on `layers`, claiming it; with a `share`
+    /// below 1 only that evenly spread share of them (`in_share`), the rest left free.
+    fn visit(
+        &mut self,
+        region: &Region,
+        layers: Layers,
+        share: f64,
+        mut site: impl FnMut([f64; 2]),
+    ) {
         let (solid, fluid) = (&mut self.solid, &mut self.fluid);
         let claim = |s, pos| {
+            if !in_share(s, share) {
+                return;
+            }
             let free = match layers {
                 Layers::Solid => solid.insert(s),
                 Layers::Fluid => fluid.insert(s),
@@ -146,7 +167,7 @@ fn walls(
     let mut particles = Vec::new();
     for (w, (region, phase)) in walls.iter().enumerate() {
         let before = particles.len();
-        fill.visit(region, Layers::Both, |pos| {
+        fill.visit(region, Layers::Both, 1.0, |pos| {
             particles.push(Particle {
                 pos: [pos[0] as f32, pos[1] as f32],
                 vel: [0.0; 2],
@@ -229,13 +250,29 @@ fn bodies(
             Some(l) => l,
             None => top,
         };
+        let share = match body.share {
+            None => 1.0,
+            Some(_) if mat.soil.is_some() => {
+                return fail(
+                    format!("{field}.share"),
+                    "applies to a fluid body; a soil body fills every site of its shape",
+                );
+            }
+            Some(s) if s > 0.0 && s <= 1.0 => s,
+            Some(s) => {
+                return fail(
+                    format!("{field}.share"),
+                    format!("must lie in (0, 1] (the share of its sites it fills), got {s}"),
+                );
+            }
+        };
         let before = out.len();
         let layers = match &mat.soil {
             Some(m) if m.seepage.is_some() => Layers::Solid,
             Some(_) => Layers::Both,
             None => Layers::Fluid,
         };
-        fill.visit(region, layers, |pos| {
+        fill.visit(region, layers, share, |pos| {
             let mut rho = mat.rho0;
             let mut p = if mat.soil.is_some() { 0.0 } else { background };
             let mut stress = [0.0; 4];
