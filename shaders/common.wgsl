@@ -83,6 +83,10 @@ struct MaterialParams {
     shifting: f32,
     other_rho0: f32,
     other_viscosity: f32,
+    rigid: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 }
 
 // Soil stress state (tension positive, Pa); on walls the stress and no-slip velocity

@@ -104,7 +104,8 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
     }
     let pi = particles[i];
     let other = partners(pi.tag);
-    if (other == 0u) {
+    // A rigid skeleton is as if infinitely heavy: it takes no drag rate (and no increment).
+    if (other == 0u || material(pi.tag).rigid > 0.0) {
         drag_rate[i] = 0.0;
         return;
     }
@@ -164,7 +165,8 @@ fn commit_drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     if (i >= dispatch.end || control.dt == 0.0) {
         return;
     }
-    if (partners(particles[i].tag) == 0u) {
+    let tag = particles[i].tag;
+    if (partners(tag) == 0u || material(tag).rigid > 0.0) {
         return;
     }
     particles[i].vel = particles[i].vel + drag_dv[i];

@@ -22,7 +22,12 @@ fn kick(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (i >= dispatch.end || dt == 0.0) {
         return;
     }
-    if (!is_moving(phase_of(particles[i].tag))) {
+    let tag = particles[i].tag;
+    if (!is_moving(phase_of(tag))) {
+        return;
+    }
+    // A rigid skeleton stays at rest.
+    if (material(tag).rigid > 0.0) {
         return;
     }
     particles[i].vel = particles[i].vel + rates[i].acc * dt;

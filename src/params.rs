@@ -76,6 +76,7 @@ pub fn params_for(scene: &Scene) -> Params {
             mp.alpha_psi = s.alpha_psi() as f32;
             mp.k_c = s.k_c() as f32;
             mp.art_stress = s.artificial_stress as f32;
+            mp.rigid = if s.rigid { 1.0 } else { 0.0 };
         }
         materials[m.id as usize] = mp;
     }

@@ -158,7 +158,7 @@ pub struct Head {
     pub phase: u32,
 }
 
-/// Constants of one material of the table. 80 bytes.
+/// Constants of one material of the table. 96 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialParams {
@@ -211,6 +211,9 @@ pub struct MaterialParams {
     pub other_rho0: f32,
     /// Fluids: the other fluid's viscosity, which the pair's harmonic mean takes.
     pub other_viscosity: f32,
+    /// Soil: 1 for a rigid skeleton, held where it starts (`kick` keeps it at rest), else 0.
+    pub rigid: f32,
+    pub _pad: [f32; 3],
 }
 
 /// Stress state of a soil particle (and, on walls, the stress and velocity extrapolated from

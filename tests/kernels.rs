@@ -470,7 +470,7 @@ fn mixed_state(layered: bool) -> (sph3::Scene, CpuBackend) {
                 "kind": "soil", "porosity": 0.3, "hydraulic_conductivity": 2e-3,
                 "grain_density": 2700.0, "youngs_modulus": 3e6, "poisson_ratio": 0.25,
                 "friction_angle": 35.0, "cohesion": 150.0, "artificial_stress": 0.3,
-                "viscosity_alpha": 0.2
+                "viscosity_alpha": 0.2, "rigid": true
             });
             v["materials"]["dyed"] = serde_json::json!({
                 "kind": "water", "density": 1000.0, "delta": 0.05

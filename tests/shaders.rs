@@ -129,6 +129,7 @@ fn shared_structs_match_rust_layout() {
                     "other_viscosity",
                     offset_of!(MaterialParams, other_viscosity),
                 ),
+                ("rigid", offset_of!(MaterialParams, rigid)),
             ],
         ),
         (

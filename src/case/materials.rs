@@ -81,6 +81,9 @@ pub struct MaterialSpec {
     pub grain_density: Option<f64>,
     /// Saturated soil: how the conductivity follows the skeleton's porosity (default constant).
     pub conductivity_law: Option<ConductivityLaw>,
+    /// Soil: a rigid skeleton, held where it starts (default false): a fixed porous medium
+    /// through which the fluids seep, carrying its initial stress.
+    pub rigid: Option<bool>,
 }
 
 /// How a saturated soil's hydraulic conductivity follows the porosity of its skeleton.
@@ -133,6 +136,7 @@ fn no_soil_fields(field: &str, spec: &MaterialSpec) -> Check<()> {
         ),
         ("grain_density", spec.grain_density.is_some()),
         ("conductivity_law", spec.conductivity_law.is_some()),
+        ("rigid", spec.rigid.is_some()),
     ];
     match given.iter().find(|g| g.1) {
         Some((name, _)) => fail(
@@ -317,6 +321,7 @@ fn soil_model(field: &str, spec: &MaterialSpec) -> Check<SoilModel> {
         initial_stress: spec.initial_stress.unwrap_or(InitialStress::Geostatic),
         k0,
         artificial_stress,
+        rigid: spec.rigid.unwrap_or(false),
     })
 }
 

@@ -107,6 +107,8 @@ pub struct SoilModel {
     pub artificial_stress: f64,
     /// The pore-water coupling of a saturated soil.
     pub seepage: Option<Seepage>,
+    /// A rigid skeleton: held where it starts.
+    pub rigid: bool,
 }
 
 /// What a saturated soil's skeleton exchanges with its pore water (Eq. 7).

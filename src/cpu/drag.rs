@@ -217,7 +217,10 @@ pub fn drag_coefficient(s: &mut State) {
     let b = &mut s.buf;
     b.drag_rate[b.dispatch.range()].fill(0.0);
     for (i, [sum, _]) in rates {
-        b.drag_rate[i] = c * sum / b.particles[i].rho;
+        // A rigid skeleton is as if infinitely heavy: it takes no drag rate.
+        if b.params.materials[b.particles[i].material() as usize].rigid == 0.0 {
+            b.drag_rate[i] = c * sum / b.particles[i].rho;
+        }
     }
 }
 
@@ -246,11 +249,12 @@ pub fn commit_drag(s: &mut State) {
         return;
     }
     let span = b.dispatch.range();
+    let materials = &b.params.materials;
     b.particles[span.clone()]
         .par_iter_mut()
         .zip(b.drag_dv[span].par_iter())
         .for_each(|(p, dv)| {
-            if partners(p.tag) != 0 {
+            if partners(p.tag) != 0 && materials[p.material() as usize].rigid == 0.0 {
                 p.vel[0] += dv[0];
                 p.vel[1] += dv[1];
             }

@@ -17,11 +17,13 @@ pub fn kick(s: &mut State) {
         return;
     }
     let span = b.dispatch.range();
+    let materials = &b.params.materials;
     b.particles[span.clone()]
         .par_iter_mut()
         .zip(b.rates[span].par_iter())
         .for_each(|(p, rate)| {
-            if !is_moving(p.phase()) {
+            // A rigid skeleton stays at rest.
+            if !is_moving(p.phase()) || materials[p.material() as usize].rigid > 0.0 {
                 return;
             }
             for k in 0..2 {
