@@ -270,3 +270,49 @@ fn gas_observers_read_the_air_in_the_pores() {
         }
     }
 }
+
+/// A rigid skeleton holds still while a bubble rises through its pores
+/// (`cases/bubble_in_sand.json` at 10 mm, 0.02 s, both backends): every soil particle where it
+/// started and at rest, to the bit, while the bubble rises, its gas volume kept within 0.1 %.
+/// Its rise against Darcy's U = K (rho_w - rho_a) g / (mu_w + mu_a) is printed (the fine case's
+/// figures are in docs/validation.md).
+#[test]
+fn a_rigid_skeleton_holds_still_under_a_rising_bubble() {
+    let scene = common::case_with("bubble_in_sand", |v| {
+        v["particle_spacing"] = serde_json::json!(0.01);
+    });
+    for backend in common::backends() {
+        let mut sim = Simulation::new(scene.clone(), backend).unwrap();
+        sim.advance_to(0.02)
+            .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
+        let state = sim.snapshot().unwrap();
+        let t = sim.time();
+        let moved = (scene.particles.iter().zip(&state.particles))
+            .filter(|(a, _)| a.phase() == SOIL)
+            .filter(|(a, b)| a.pos != b.pos || b.vel != [0.0; 2])
+            .count();
+        let rise = observed(&scene, &state, t, "rise_velocity").unwrap();
+        let gas = observed(&scene, &state, t, "gas").unwrap();
+        let gas0 = observed(
+            &scene,
+            &sph3::Snapshot {
+                particles: scene.particles.clone(),
+                records: scene.records.clone(),
+            },
+            0.0,
+            "gas",
+        )
+        .unwrap();
+        eprintln!(
+            "{backend:?}: {moved} soil particles moved; the bubble rises at {rise:.4e} m/s \
+             (U = 0.0196 m/s); gas volume {:+.3} %",
+            100.0 * (gas / gas0 - 1.0)
+        );
+        assert_eq!(moved, 0, "{backend:?}: the rigid skeleton moved");
+        assert!(rise > 0.0, "{backend:?}: the bubble does not rise ({rise})");
+        assert!(
+            (gas / gas0 - 1.0).abs() < 1e-3,
+            "{backend:?}: gas volume {gas} against {gas0}"
+        );
+    }
+}
