@@ -375,11 +375,16 @@ fn overburden(
         if above == 0.0 {
             continue;
         }
-        let syy = w.syy - g * above;
-        let sxx = k0 * syy;
-        stresses[w.stress] = [sxx as f32, syy as f32, 0.0, sxx as f32];
-        particles[w.particle].p = (-(sxx + syy + sxx) / 3.0) as f32;
+        geostatic(w, w.syy - g * above, k0, particles, stresses);
     }
+}
+
+/// Sets a geostatic soil particle's stress from its sigma_yy: sigma_xx = sigma_zz = K0
+/// sigma_yy, no shear, and its pressure their mean.
+fn geostatic(w: &Weight, syy: f64, k0: f64, particles: &mut [Particle], stresses: &mut [[f32; 4]]) {
+    let sxx = k0 * syy;
+    stresses[w.stress] = [sxx as f32, syy as f32, 0.0, sxx as f32];
+    particles[w.particle].p = (-(sxx + syy + sxx) / 3.0) as f32;
 }
 
 /// Unsaturated ground: a saturated soil's site that no water shares (above a water table, or
@@ -438,8 +443,6 @@ fn dry_above(
             continue;
         }
         let syy = stresses[w.stress][1] as f64 - g * above;
-        let sxx = k0 * syy;
-        stresses[w.stress] = [sxx as f32, syy as f32, 0.0, sxx as f32];
-        particles[w.particle].p = (-(sxx + syy + sxx) / 3.0) as f32;
+        geostatic(w, syy, k0, particles, stresses);
     }
 }
