@@ -42,7 +42,7 @@ fn top_speed(ps: &[Particle], phase: u32) -> f64 {
 /// law with the air's viscosity and the sand's intrinsic permeability, q_a = K (-dp/dy -
 /// rho_a g) / mu_a, the pressure gradient fitted across the sand clear of the held air and the
 /// surface by 2h (Eq. (7) read with water's k and the air's density, rho_a g / k, would make
-/// the drag 15 times too weak). The sand carries about 0.96 of the 100 Pa held (the rest is
+/// the drag 15 times too weak). The sand carries about 0.97 of the 100 Pa held (the rest is
 /// lost where the held air meets the free, as the water's inlet loses its 5 %), printed beside
 /// the nominal K dp / (mu_a L). The pores stay full of air (gas saturation 1) and the sand at
 /// rest.
