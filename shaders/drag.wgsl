@@ -2,8 +2,9 @@
 // air) carries each fluid's density per unit volume of the mixture and moves, inside the soil,
 // at the superficial velocity u = q + v_s (its continuity is then the mixture's volume balance),
 // so the drag per unit volume is the seepage force j = mu_f (u - v_s) / K = gamma_w q / k for
-// water. A soil particle i and a fluid particle j exchange f_ij = kappa_ij (v_j - v_i), kappa_ij = C R_i R_j V_i V_j W_ij /
-// max(M_i, M_j), C = rho_w |g| / k_ref (`params.drag`), R each particle's resistivity: its
+// water. A soil particle i and a fluid particle j exchange f_ij = kappa_ij (v_j - v_i),
+// kappa_ij = C R_i R_j V_i V_j W_ij / max(M_i, M_j), C = rho_w |g| / k_ref (`params.drag`), R
+// each particle's resistivity: its
 // material's factor (a soil's k_ref / k, a fluid's mu / mu_w: the pair then takes the soil's
 // permeability and the fluid's viscosity), times k / k(n) by Kozeny-Carman from a soil
 // particle's density where its material asks for it; M the particle's own-layer sum of V W

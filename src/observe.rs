@@ -1,11 +1,13 @@
 //! Observers evaluated on a snapshot: front position, surface height and profile, point probes,
 //! energies, speed, the edge of a soil block that has not yielded, the seepage flux through a
 //! line, the hydraulic gradient between two lines, the heave of a soil's surface, the head loss
-//! between two head zones, and a material's centroid height, mean vertical velocity and
-//! circularity (Hysing et al.'s measures of a rising bubble); and the fluid particles caught in
-//! the other fluid.
+//! between two head zones, a material's centroid height, mean vertical velocity and
+//! circularity (Hysing et al.'s measures of a rising bubble), the gas in a soil's pores; and the
+//! fluid particles caught in the other fluid.
 //!
 //! They run on the host at observer intervals, on the state the backend read back.
+
+use std::collections::HashMap;
 
 use crate::case::{Observer, Quantity, Scene};
 use crate::contour;
@@ -245,37 +247,64 @@ fn stations(scene: &Scene, [x0, x1]: [f64; 2]) -> impl Iterator<Item = f64> {
     (0..n).map(move |k| x0 + (k as f64 + 0.5) * step)
 }
 
+/// Point indices binned in square cells of side `cell`: the candidates of a neighbour query
+/// within `cell` of a point lie in the 3 x 3 cells around it.
+struct Bins {
+    cell: f64,
+    grid: HashMap<(i64, i64), Vec<usize>>,
+}
+
+impl Bins {
+    fn new(points: impl Iterator<Item = [f64; 2]>, cell: f64) -> Bins {
+        let mut bins = Bins {
+            cell,
+            grid: HashMap::new(),
+        };
+        for (k, p) in points.enumerate() {
+            bins.grid.entry(bins.key(p)).or_default().push(k);
+        }
+        bins
+    }
+
+    fn key(&self, p: [f64; 2]) -> (i64, i64) {
+        (
+            (p[0] / self.cell).floor() as i64,
+            (p[1] / self.cell).floor() as i64,
+        )
+    }
+
+    /// The indices in the 3 x 3 cells around `p`: every point within `cell` of it, and some
+    /// further.
+    fn around(&self, p: [f64; 2]) -> impl Iterator<Item = usize> + '_ {
+        let (cx, cy) = self.key(p);
+        (-1..=1)
+            .flat_map(move |dx| (-1..=1).map(move |dy| (cx + dx, cy + dy)))
+            .flat_map(|c| self.grid.get(&c).into_iter().flatten().copied())
+    }
+}
+
+/// A particle's position in f64.
+fn position(p: &Particle) -> [f64; 2] {
+    [p.pos[0] as f64, p.pos[1] as f64]
+}
+
 /// Fluid particles caught in the other fluid: water or air particles with neighbours within
 /// 1.5 dx but none of their own fluid (any material of it) among them (an air particle left in
 /// the water, or water inside a bubble).
 pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
     let reach = 1.5 * scene.dx as f32;
     let fluid: Vec<&Particle> = (particles.iter()).filter(|p| is_fluid(p.phase())).collect();
-    let cell = |p: &Particle| {
-        (
-            (p.pos[0] / reach).floor() as i64,
-            (p.pos[1] / reach).floor() as i64,
-        )
-    };
-    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
-    for (k, p) in fluid.iter().enumerate() {
-        grid.entry(cell(p)).or_default().push(k);
-    }
+    let bins = Bins::new(fluid.iter().map(|p| position(p)), reach as f64);
     let caught = |k: usize| {
         let pi = fluid[k];
-        let (cx, cy) = cell(pi);
         let (mut own, mut any) = (0, 0);
-        for nx in cx - 1..=cx + 1 {
-            for ny in cy - 1..=cy + 1 {
-                for &m in grid.get(&(nx, ny)).into_iter().flatten() {
-                    let pj = fluid[m];
-                    let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-                    let r2 = r[0] * r[0] + r[1] * r[1];
-                    if m != k && r2 < reach * reach {
-                        any += 1;
-                        own += (pj.phase() == pi.phase()) as usize;
-                    }
-                }
+        for m in bins.around(position(pi)) {
+            let pj = fluid[m];
+            let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+            let r2 = r[0] * r[0] + r[1] * r[1];
+            if m != k && r2 < reach * reach {
+                any += 1;
+                own += (pj.phase() == pi.phase()) as usize;
             }
         }
         any > 0 && own == 0
@@ -421,38 +450,19 @@ fn speed2(p: &Particle) -> f64 {
 /// Largest x of the material's particles that have a same-material neighbour within 2h
 /// (isolated spray does not count).
 pub fn front(scene: &Scene, particles: &[Particle], of: Select) -> f64 {
-    let pts: Vec<[f64; 2]> = particles
-        .iter()
+    let pts: Vec<[f64; 2]> = (particles.iter())
         .filter(|p| of.holds(p))
-        .map(|p| [p.pos[0] as f64, p.pos[1] as f64])
+        .map(position)
         .collect();
     let support = 2.0 * scene.h;
-    let cell = |p: [f64; 2]| {
-        (
-            (p[0] / support).floor() as i64,
-            (p[1] / support).floor() as i64,
-        )
-    };
-    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
-    for (k, &p) in pts.iter().enumerate() {
-        grid.entry(cell(p)).or_default().push(k);
-    }
+    let bins = Bins::new(pts.iter().copied(), support);
     let mut order: Vec<usize> = (0..pts.len()).collect();
     order.sort_by(|&a, &b| pts[b][0].total_cmp(&pts[a][0]));
     for k in order {
         let p = pts[k];
-        let (cx, cy) = cell(p);
-        let has_neighbour = (-1..=1).any(|dy| {
-            (-1..=1).any(|dx| {
-                grid.get(&(cx + dx, cy + dy)).is_some_and(|v| {
-                    v.iter().any(|&j| {
-                        j != k && {
-                            let d = [pts[j][0] - p[0], pts[j][1] - p[1]];
-                            d[0] * d[0] + d[1] * d[1] < support * support
-                        }
-                    })
-                })
-            })
+        let has_neighbour = bins.around(p).any(|j| {
+            let d = [pts[j][0] - p[0], pts[j][1] - p[1]];
+            j != k && d[0] * d[0] + d[1] * d[1] < support * support
         });
         if has_neighbour {
             return p[0];
@@ -517,38 +527,26 @@ pub fn gas_in_soil(
     let h = scene.h as f32;
     let kind = scene.kernel.id();
     let norm = kernel_norm(h, kind);
-    // The soil particles near the region, binned in cells of the support 2h.
-    let cell = 2.0 * h;
-    let key = |pos: [f32; 2]| {
-        (
-            (pos[0] / cell).floor() as i64,
-            (pos[1] / cell).floor() as i64,
-        )
-    };
-    let mut bins: std::collections::HashMap<(i64, i64), Vec<(&Particle, f64)>> = Default::default();
-    let mut pores = 0.0;
-    for p in particles.iter().filter(|p| soil.holds(p)) {
-        let Some(n) = porosity(scene, p) else {
-            continue;
-        };
-        bins.entry(key(p.pos)).or_default().push((p, n));
-        if inside(p) {
-            pores += n * (p.mass / p.rho) as f64;
-        }
-    }
+    // The saturated soil particles with their porosities, binned by the support 2h.
+    let grains: Vec<(&Particle, f64)> = (particles.iter())
+        .filter(|p| soil.holds(p))
+        .filter_map(|p| Some((p, porosity(scene, p)?)))
+        .collect();
+    let bins = Bins::new(grains.iter().map(|(p, _)| position(p)), 2.0 * scene.h);
+    let pores: f64 = (grains.iter())
+        .filter(|(p, _)| inside(p))
+        .map(|(p, n)| n * (p.mass / p.rho) as f64)
+        .sum();
     let mut gas = 0.0;
     for a in particles.iter().filter(|p| p.phase() == AIR && inside(p)) {
-        let (cx, cy) = key(a.pos);
         let (mut cover, mut n_sum) = (0.0f64, 0.0f64);
-        for (dx, dy) in (-1..=1).flat_map(|x| (-1..=1).map(move |y| (x, y))) {
-            for (p, n) in bins.get(&(cx + dx, cy + dy)).into_iter().flatten() {
-                let d = [p.pos[0] - a.pos[0], p.pos[1] - a.pos[1]];
-                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
-                if r < cell {
-                    let w = (kernel_w(r, h, norm, kind) * p.mass / p.rho) as f64;
-                    cover += w;
-                    n_sum += w * n;
-                }
+        for (p, n) in bins.around(position(a)).map(|k| grains[k]) {
+            let d = [p.pos[0] - a.pos[0], p.pos[1] - a.pos[1]];
+            let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            if r < 2.0 * h {
+                let w = (kernel_w(r, h, norm, kind) * p.mass / p.rho) as f64;
+                cover += w;
+                n_sum += w * n;
             }
         }
         if cover >= 0.5 {

@@ -3,10 +3,10 @@
 
 mod common;
 
-use sph3::Simulation;
 use sph3::case::Quantity;
 use sph3::observe::{Select, observed, probe};
 use sph3::state::{AIR, Particle, SOIL, Soil, WATER};
+use sph3::{BackendChoice, Scene, Simulation, Snapshot};
 
 const G: f64 = 9.81;
 
@@ -28,6 +28,22 @@ fn slope(xs: &[f64], ys: &[f64]) -> f64 {
 fn heights(lo: f64, hi: f64, step: f64) -> Vec<f64> {
     let n = ((hi - lo) / step).round() as usize;
     (0..=n).map(|k| lo + k as f64 * step).collect()
+}
+
+/// `scene` run to `t` on `backend`: its state and the time it reached.
+fn run_to(scene: &Scene, backend: BackendChoice, t: f64) -> (Snapshot, f64) {
+    let mut sim = Simulation::new(scene.clone(), backend).unwrap();
+    sim.advance_to(t)
+        .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
+    (sim.snapshot().unwrap(), sim.time())
+}
+
+/// The snapshot of a scene's start.
+fn start(scene: &Scene) -> Snapshot {
+    Snapshot {
+        particles: scene.particles.clone(),
+        records: scene.records.clone(),
+    }
 }
 
 /// The largest speed among the particles of `phase`, m/s.
@@ -65,11 +81,8 @@ fn air_flows_through_dry_sand_by_darcys_law() {
     common::assert_gpu_window(&scene, 0.01, "air through sand", held, wave);
     let clear = 2.0 * scene.h;
     for backend in common::validation_backends() {
-        let mut sim = Simulation::new(scene.clone(), backend).unwrap();
-        sim.advance_to(0.5)
-            .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
-        let state = sim.snapshot().unwrap();
-        let (ps, t) = (&state.particles, sim.time());
+        let (state, t) = run_to(&scene, backend, 0.5);
+        let ps = &state.particles;
         let ys = heights(inlet + clear, surface - clear, 0.5 * scene.dx);
         let pressures: Vec<f64> = (ys.iter())
             .map(|&y| {
@@ -137,10 +150,7 @@ fn unsaturated_ground_rests_under_its_dry_and_buoyant_weight() {
     common::assert_gpu_window(&scene, 0.01, "unsaturated ground", base, (G * depth).sqrt());
     let reach = 2.0 * scene.h;
     for backend in common::validation_backends() {
-        let mut sim = Simulation::new(scene.clone(), backend).unwrap();
-        sim.advance_to(0.3)
-            .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
-        let state = sim.snapshot().unwrap();
+        let (state, _) = run_to(&scene, backend, 0.3);
         let ps = &state.particles;
         let soil = state.records::<Soil>().unwrap();
         // The body 4h clear of the walls and the floor, and the band between 2h and 4h of them.
@@ -223,10 +233,7 @@ fn gas_observers_read_the_air_in_the_pores() {
         .unwrap()
         .porosity;
     let (t, dx) = (0.0, scene.dx);
-    let state = sph3::Snapshot {
-        particles: scene.particles.clone(),
-        records: scene.records.clone(),
-    };
+    let state = start(&scene);
     let region = |p: &Particle| {
         let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
         (0.0..=0.05).contains(&x) && (0.02..=0.15).contains(&y)
@@ -282,27 +289,14 @@ fn a_rigid_skeleton_holds_still_under_a_rising_bubble() {
         v["particle_spacing"] = serde_json::json!(0.01);
     });
     for backend in common::backends() {
-        let mut sim = Simulation::new(scene.clone(), backend).unwrap();
-        sim.advance_to(0.02)
-            .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
-        let state = sim.snapshot().unwrap();
-        let t = sim.time();
+        let (state, t) = run_to(&scene, backend, 0.02);
         let moved = (scene.particles.iter().zip(&state.particles))
             .filter(|(a, _)| a.phase() == SOIL)
             .filter(|(a, b)| a.pos != b.pos || b.vel != [0.0; 2])
             .count();
         let rise = observed(&scene, &state, t, "rise_velocity").unwrap();
         let gas = observed(&scene, &state, t, "gas").unwrap();
-        let gas0 = observed(
-            &scene,
-            &sph3::Snapshot {
-                particles: scene.particles.clone(),
-                records: scene.records.clone(),
-            },
-            0.0,
-            "gas",
-        )
-        .unwrap();
+        let gas0 = observed(&scene, &start(&scene), 0.0, "gas").unwrap();
         eprintln!(
             "{backend:?}: {moved} soil particles moved; the bubble rises at {rise:.4e} m/s \
              (U = 0.0196 m/s); gas volume {:+.3} %",

@@ -329,6 +329,12 @@ fn bodies(
     Ok(stresses)
 }
 
+/// The lattice site (i, j) of a position: sites lie at (i + 1/2) dx, so the floor is i whatever
+/// the rounding.
+fn site(pos: [f64; 2], dx: f64) -> (i64, i64) {
+    ((pos[0] / dx).floor() as i64, (pos[1] / dx).floor() as i64)
+}
+
 /// A soil particle's share in the weight of the ground: see [`overburden`].
 struct Weight {
     /// Its index among the particles and among the stresses.
@@ -357,8 +363,7 @@ fn overburden(
     particles: &mut [Particle],
     stresses: &mut [[f32; 4]],
 ) {
-    // Sites lie at (i + 1/2) dx: the floor is i whatever the rounding.
-    let column = |pos: [f64; 2]| (pos[0] / dx).floor() as i64;
+    let column = |pos: [f64; 2]| site(pos, dx).0;
     let mut columns: std::collections::HashMap<i64, Vec<(f64, f64)>> = Default::default();
     for w in weights {
         columns
@@ -400,26 +405,18 @@ fn dry_above(
     particles: &mut [Particle],
     stresses: &mut [[f32; 4]],
 ) {
-    let site = |pos: [f32; 2]| {
-        (
-            (pos[0] as f64 / dx).floor() as i64,
-            (pos[1] as f64 / dx).floor() as i64,
-        )
-    };
     let wet: std::collections::HashSet<(i64, i64)> = (particles.iter())
         .filter(|p| p.phase() == crate::state::WATER)
-        .map(|p| site(p.pos))
+        .map(|p| site(p.pos.map(f64::from), dx))
         .collect();
     // Each column's dry sites: their height and the weight buoyancy took from them.
     let mut columns: std::collections::HashMap<i64, Vec<(f64, f64)>> = Default::default();
     let mut dry = vec![false; weights.len()];
     for (k, w) in weights.iter().enumerate() {
-        let p = &particles[w.particle];
-        if w.lost_to_buoyancy > 0.0 && !wet.contains(&site(p.pos)) {
+        if w.lost_to_buoyancy > 0.0 && !wet.contains(&site(w.pos, dx)) {
             dry[k] = true;
-            let column = (w.pos[0] / dx).floor() as i64;
             columns
-                .entry(column)
+                .entry(site(w.pos, dx).0)
                 .or_default()
                 .push((w.pos[1], w.lost_to_buoyancy));
         }
@@ -429,8 +426,7 @@ fn dry_above(
     }
     for (k, w) in weights.iter().enumerate() {
         let Some((_, k0)) = w.below else { continue };
-        let column = (w.pos[0] / dx).floor() as i64;
-        let above: f64 = (columns.get(&column).into_iter().flatten())
+        let above: f64 = (columns.get(&site(w.pos, dx).0).into_iter().flatten())
             .filter(|(y, _)| *y > w.pos[1])
             .map(|(_, lost)| lost)
             .sum::<f64>()
