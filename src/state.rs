@@ -242,7 +242,7 @@ impl Soil {
     }
 }
 
-/// Uniform parameters of a simulation, written once. 1392 bytes.
+/// Uniform parameters of a simulation, written once. 1648 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Params {
