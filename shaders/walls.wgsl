@@ -27,7 +27,10 @@ fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     var sum_pw = 0.0;
     var sum_rw = vec2<f32>(0.0);
     var sum_rho_r = vec2<f32>(0.0);
+    var sum_rho_b_r = vec2<f32>(0.0);
     var sum_vw = vec2<f32>(0.0);
+    var water = 0.0;
+    var own = 0.0;
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
@@ -97,8 +100,11 @@ fn reflect_stress(s: vec3<f32>, n: vec2<f32>) -> vec3<f32> {
 // and v_f of the soil neighbours and the wall normal n (the mean of x_w - x_j, pointing into the
 // wall): no-slip walls carry sigma_f and -v_f, free-slip walls the reflections M sigma_f M and
 // v_f - 2 (v_f . n) n (no shear traction, no tangential drag, the normal approach resisted).
-// Both then take the isotropic hydrostatic correction of Adami et al.,
-// sigma_w -= (g . sum_j rho_j r W / sum_j W) I.
+// Both then take the isotropic hydrostatic correction of Adami et al. in the skeleton's
+// effective weight, sigma_w -= (g . sum_j rho_j (1 - b_j c) r W / sum_j W) I, b_j = rho_w / rho_s
+// a saturated soil's buoyancy and c the water's cover of the soil at the wall (its volume over
+// the soil's, at most 1): a submerged skeleton's effective stress grows by its buoyant weight
+// (with its dry weight the floor pushed back too hard and the sand beside a corner crept).
 @compute @workgroup_size(WG)
 fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = dispatch_index(gid, nwg);
@@ -111,14 +117,22 @@ fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     var sum_sw = vec4<f32>(0.0);
     var sum_rw = vec2<f32>(0.0);
     var sum_rho_r = vec2<f32>(0.0);
+    var sum_rho_b_r = vec2<f32>(0.0);
     var sum_vw = vec2<f32>(0.0);
+    var water = 0.0;
+    var own = 0.0;
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (phase_of(pj.tag) != SOIL) {
+            let phase_j = phase_of(pj.tag);
+            if (phase_j == WATER) {
+                water += volume_weight(pi.pos, pj, sup);
+                continue;
+            }
+            if (phase_j != SOIL) {
                 continue;
             }
             let r = pi.pos - pj.pos;
@@ -131,13 +145,16 @@ fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
             sum_sw += soil[j].stress * w;
             sum_rw += r * w;
             sum_rho_r += pj.rho * w * r;
+            sum_rho_b_r += pj.rho * material(pj.tag).buoyancy * w * r;
             sum_vw += pj.vel * w;
+            own += pj.mass / pj.rho * w;
         }
     }
     var stress = vec4<f32>(0.0);
     var v = vec2<f32>(0.0);
     if (sum_w > 0.0) {
-        let gr = dot(params.gravity, sum_rho_r) / sum_w;
+        let cover = min(water / own, 1.0);
+        let gr = dot(params.gravity, sum_rho_r - cover * sum_rho_b_r) / sum_w;
         var sf = sum_sw / sum_w;
         let vf = sum_vw / sum_w;
         if (phase_of(pi.tag) == WALL_NO_SLIP) {

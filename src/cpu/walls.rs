@@ -2,8 +2,8 @@
 //! wall stress and velocity from the soil.
 
 use super::{State, simd};
-use crate::kernel::{Support, eos_density, for_neighbours, kernel_w};
-use crate::state::{SOIL, WALL_NO_SLIP, is_fluid};
+use crate::kernel::{Support, eos_density, for_neighbours, kernel_w, volume_weight};
+use crate::state::{SOIL, WALL_NO_SLIP, WATER, is_fluid};
 
 /// Extrapolates pressure (Adami et al. 2012), density and the laminar term's velocity (mirrored
 /// on no-slip walls, reflected on free-slip ones) onto the wall particles, and writes each one's
@@ -106,7 +106,8 @@ pub fn reflect_stress(s: [f32; 3], n: [f32; 2]) -> [f32; 3] {
 
 /// Mirrors the soil's Shepard-mean stress and velocity onto wall particles: no-slip walls take
 /// sigma_f and -v_f, free-slip walls their reflections across the wall plane (normal: the mean
-/// of x_w - x_j), then the isotropic hydrostatic correction.
+/// of x_w - x_j), then the isotropic hydrostatic correction in the skeleton's effective weight
+/// (its buoyant weight where water covers it).
 pub fn wall_stress(s: &mut State) {
     let b = &mut s.buf;
     if b.control.done() {
@@ -125,9 +126,16 @@ pub fn wall_stress(s: &mut State) {
             let mut sum_sw = [0.0f32; 4];
             let mut sum_rw = [0.0f32; 2];
             let mut sum_rho_r = [0.0f32; 2];
+            let mut sum_rho_b_r = [0.0f32; 2];
             let mut sum_vw = [0.0f32; 2];
+            let (mut water, mut own) = (0.0f32, 0.0f32);
+            let sup = Support::of(params);
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = particles[j];
+                if pj.phase() == WATER {
+                    water += volume_weight(pi.pos, &pj, &sup, params);
+                    return;
+                }
                 if pj.phase() != SOIL {
                     return;
                 }
@@ -141,17 +149,25 @@ pub fn wall_stress(s: &mut State) {
                 for (sum, s) in sum_sw.iter_mut().zip(read[j].stress) {
                     *sum += s * w;
                 }
+                let buoyancy = params.materials[pj.material() as usize].buoyancy;
                 for k in 0..2 {
                     sum_rw[k] += r[k] * w;
                     sum_rho_r[k] += pj.rho * w * r[k];
+                    sum_rho_b_r[k] += pj.rho * buoyancy * w * r[k];
                     sum_vw[k] += pj.vel[k] * w;
                 }
+                own += pj.mass / pj.rho * w;
             });
             let mut stress = [0.0f32; 4];
             let mut v = [0.0f32; 2];
             if sum_w > 0.0 {
                 let g = params.gravity;
-                let gr = (g[0] * sum_rho_r[0] + g[1] * sum_rho_r[1]) / sum_w;
+                let cover = (water / own).min(1.0);
+                let rho_r = [
+                    sum_rho_r[0] - cover * sum_rho_b_r[0],
+                    sum_rho_r[1] - cover * sum_rho_b_r[1],
+                ];
+                let gr = (g[0] * rho_r[0] + g[1] * rho_r[1]) / sum_w;
                 let mut sf = sum_sw.map(|s| s / sum_w);
                 let vf = [sum_vw[0] / sum_w, sum_vw[1] / sum_w];
                 if pi.phase() == WALL_NO_SLIP {
