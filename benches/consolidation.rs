@@ -1,8 +1,8 @@
 //! Self-weight consolidation of a saturated layer against Terzaghi, with the model's own
 //! storage: the sand of `cases/submerged_layer.json`, 0.1 m deep under 0.1 m of water, E = 1 MPa,
 //! started with zero effective stress. Undrained at first, the skeleton's buoyant weight goes to
-//! the pore water in the ratio B = m_v / (m_v + S) (m_v = 1 / M, S = 1 / (rho_w c0^2), the weakly
-//! compressible water's storage per unit volume); the excess then drains through the top with
+//! the pore water in the ratio B = m_v / (m_v + S) (m_v = 1 / M, S = n / (rho_w c0^2), the weakly
+//! compressible pore water's storage per unit volume); the excess then drains through the top with
 //! c_v = k / (gamma_w (m_v + S)). Prints the excess pore pressure at 0.09 m depth and the
 //! settlement against the closed form at each time, for the water's delta-SPH coefficient as
 //! the case has it and as given (`-- --delta 0.02 0`), on the CPU path.
@@ -75,7 +75,7 @@ fn run(delta: Option<f64>, filter: bool) {
     let water = scene.first_of(WATER).unwrap();
     let gamma_b = (1.0 - N) * (RHO_S - RHO_W) * G;
     let m = E * (1.0 - NU) / ((1.0 + NU) * (1.0 - 2.0 * NU));
-    let (m_v, s) = (1.0 / m, 1.0 / (RHO_W * water.c0 * water.c0));
+    let (m_v, s) = (1.0 / m, N / (RHO_W * water.c0 * water.c0));
     let b = m_v / (m_v + s);
     let c_v = K / (RHO_W * G * (m_v + s));
     let settlement = m_v * gamma_b * DEPTH * DEPTH / 2.0;

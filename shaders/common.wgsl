@@ -84,9 +84,18 @@ struct MaterialParams {
     other_rho0: f32,
     other_viscosity: f32,
     rigid: f32,
-    _pad0: f32,
+    solid: f32,
     _pad1: f32,
     _pad2: f32,
+}
+
+// A fluid particle's porosity n (1 outside the soil) and the skeleton's velocity v_s around it:
+// its volume is m / (n rho), the Darcy flux at it n (v - v_s); and each soil and fluid
+// particle's own-layer sum of V W. Twin: state::Pore.
+struct Pore {
+    skeleton_vel: vec2<f32>,
+    porosity: f32,
+    own_volume: f32,
 }
 
 // Soil stress state (tension positive, Pa); on walls the stress and no-slip velocity

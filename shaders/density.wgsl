@@ -1,10 +1,12 @@
 // Density: the continuity rate (over walls, the particle's own phase, every material of it,
-// and, for water and air, the other fluid; with hydrostatically corrected delta-SPH diffusion
-// within a material, so a
-// tank at rest does not drift; it is off between pore-water pairs, where it would add a
-// diffusive flux of its own to Darcy's: delta h c0 g / (c0^2 k) = 2.5x it for Toyoura sand),
-// evaluated with the kicked velocities v(n+1/2) so density and velocity
-// advance symplectically; and the paper's Eq. (5), a per-material Shepard-normalised summation
+// and, for water and air, the other fluid; in a soil's pores the fluid's own density follows
+// the mixture's volume balance, n D rho / Dt = -rho div u, u = n v + (1 - n) v_s the mixture's
+// volume flux (v_s the skeleton's velocity, `Pore`), so the storage of the pores is n / K_f and
+// the skeleton's own compression loads the pore fluid, which pushes back on it through
+// `pore_pressure_force`; with hydrostatically corrected delta-SPH diffusion within a material, so a tank at rest does not drift; it is off
+// between pore-water pairs, where it would add a diffusive flux of its own to Darcy's:
+// delta h c0 g / (c0^2 k) = 2.5x it for Toyoura sand), evaluated with the kicked velocities
+// v(n+1/2) so density and velocity advance symplectically; and the paper's Eq. (5), a per-material Shepard-normalised summation
 // (each neighbour's density carried to r_i along the hydrostatic gradient, so one-sided sums at
 // walls and the surface stay unbiased) applied every `filter_interval` steps, which
 // `commit_density` writes back with its pressure.
@@ -19,6 +21,7 @@
 @group(0) @binding(5) var<storage, read_write> rates: array<Rate>;
 @group(0) @binding(13) var<storage, read_write> rho_scratch: array<f32>;
 @group(0) @binding(16) var<storage, read_write> drag_rate: array<f32>;
+@group(0) @binding(20) var<storage, read> pore: array<Pore>;
 
 // Pore water: a water particle with soil around it (a drag rate this step); only in scenes whose
 // soil and water exchange drag, where `drag_rate` holds every particle.
@@ -42,6 +45,8 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     let delta_coef = 2.0 * mat.delta * sup.h * mat.c0;
     let hydro_coef = hydrostatic_coef(mat);
     let pore_i = is_pore(i);
+    let u_i = mixture_flux(i, pi.vel);
+    var flux = 0.0;
     var drho = 0.0;
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
@@ -71,13 +76,14 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
             let rr = sqrt(r2);
             // grad W = r s: the sums below take r . v and r . r times s, not grad W itself.
             let s = kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
-            let vol_j = pj.mass / pj.rho;
+            let vol_j = layer_volume(j, pj);
             // Walls are at rest.
             var vj = pj.vel;
             if (wall_j) {
                 vj = vec2<f32>(0.0);
             }
-            drho += pi.rho * vol_j * (s * dot(pi.vel - vj, r));
+            let uj = mixture_flux(j, vj);
+            flux += pi.rho * vol_j * (s * dot(u_i - uj, r));
             // Diffusion within one material only: the density jumps at an interface.
             if (own && mat.delta > 0.0 && !pore_i && !is_pore(j)) {
                 // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
@@ -88,7 +94,17 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
             }
         }
     }
-    rates[i].drho = drho;
+    rates[i].drho = flux / porosity(i) + drho;
+}
+
+// The mixture's volume flux at particle j moving at v, n v + (1 - n) v_s: v itself outside the
+// soil, for soil and walls, and in scenes without drag.
+fn mixture_flux(j: u32, v: vec2<f32>) -> vec2<f32> {
+    if (params.drag > 0.0) {
+        let q = pore[j];
+        return q.porosity * v + (1.0 - q.porosity) * q.skeleton_vel;
+    }
+    return v;
 }
 
 fn filter_due() -> bool {
@@ -115,7 +131,8 @@ fn normalize_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             // The paper's "limited summation for a material focused": its own material only.
-            let pj = particles[sorted[k]];
+            let j = sorted[k];
+            let pj = particles[j];
             if (pj.tag != pi.tag) {
                 continue;
             }
@@ -124,7 +141,7 @@ fn normalize_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num
             if (r2 >= sup.support2) {
                 continue;
             }
-            let vol_w = pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
+            let vol_w = layer_volume(j, pj) * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
             let slope = hydrostatic_slope(pi.rho, pj.rho, mat);
             num += (pj.rho + slope * dot(params.gravity, r)) * vol_w;
             den += vol_w;

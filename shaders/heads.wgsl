@@ -2,7 +2,8 @@
 // pressure of the zone's piezometric level, p = rho_w |g| (level - y) (0 above the level), its
 // density set from the equation of state, and its mass set to rho_w V, V = lattice_sum /
 // sum_j W_ij the volume its particle fills among the water and the walls around it (as the
-// set-up gives every water particle rho_w dx^2, dx^2 the lattice's volume). The water
+// set-up gives every water particle rho_w dx^2, dx^2 the lattice's volume; n rho_w V in a soil's
+// pores of porosity n). The water
 // keeps its motion, so it flows out of the zone or into it as the pressures around it drive
 // it, and the zone supplies (or takes) the mass its spreading (or crowding) particles would
 // otherwise lose from the pressure they hold: a reservoir whose level does not move.
@@ -19,6 +20,7 @@
 @group(0) @binding(10) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(18) var<storage, read> heads: array<Head>;
+@group(0) @binding(20) var<storage, read> pore: array<Pore>;
 
 @compute @workgroup_size(WG)
 fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -71,5 +73,6 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     let rho = eos_density(pressure, mat);
     particles[i].rho = rho;
     particles[i].p = pressure;
-    particles[i].mass = mat.rho0 * head.lattice_sum / sum_w;
+    // In a soil's pores its fluid fills n of that volume.
+    particles[i].mass = porosity(i) * mat.rho0 * head.lattice_sum / sum_w;
 }

@@ -4,11 +4,16 @@
 // water and air the volume form of Hu & Adams (2006), stable at a density ratio of 1000.
 // `soil_momentum` for soil with its full stress tensor plus the artificial stress, over every
 // soil material's particles (a bonded interface between two soils: the pair's artificial
-// viscosity takes the mean of their alpha c0); a saturated soil adds its buoyancy. Fluids of one
+// viscosity takes the mean of their alpha c0); a saturated soil adds its share of the pore
+// pressure's gradient. Fluids of one
 // kind share their equation of state and viscosities, so two of their materials meet as one
 // fluid. Walls contribute their extrapolated pressure or
 // stress; walls carry the fluid's laminar viscosity with the fluid's velocity mirrored (no-slip)
-// or reflected (free-slip). Mass-proportional damping where a material asks.
+// or reflected (free-slip). Mass-proportional damping where a material asks. In a soil's pores a
+// fluid particle of porosity n fills the volume V = m / (n rho) and its fluid is m / n per
+// volume of fluid (`layer_volume`): the sums take each fluid particle with the mass m / n, so
+// it accelerates by -grad p / rho with its own fluid's density (the grains take the rest of
+// the pressure gradient, `pore_pressure_force`).
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(3) var<uniform> dispatch: Dispatch;
@@ -19,6 +24,7 @@
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(5) var<storage, read_write> rates: array<Rate>;
 @group(0) @binding(6) var<storage, read> soil: array<Soil>;
+@group(0) @binding(20) var<storage, read> pore: array<Pore>;
 
 // Exponent n of the artificial stress's f^n, f = W(r) / W(dx) (Bui et al. 2008).
 const ART_EXPONENT: f32 = 2.55;
@@ -108,27 +114,87 @@ fn body_force(pi: Particle) -> vec2<f32> {
     return params.gravity - material(pi.tag).damping * pi.vel;
 }
 
-// A saturated soil's buoyancy, -(rho_w / rho_s) g where water covers it: the cover is the water's
-// volume around the particle over the soil's, every material of each (both kernel sums fall
-// short alike at walls and edges), at most 1.
-fn soil_buoyancy(pi: Particle) -> vec2<f32> {
+// Below this det L / tr(L)^2 the moment matrix of `pore_pressure_force` is taken as singular
+// (1/4 for a full support) and the gradient left uncorrected.
+const MOMENT_DET_MIN: f32 = 0.01;
+
+// A saturated soil's share of the pore fluid's pressure gradient, -(1 - n) grad p per unit
+// volume of the mixture: -grad p / rho_g per unit mass of the skeleton, rho_g = rho0 / solid the
+// grains' density. Its hydrostatic part is the buoyancy -(rho_w / rho_g) g times the water's
+// cover of the skeleton c_w (its volume around it over the soil's, every material of each, at
+// most 1), which takes it to zero across a water table; the rest, -grad p_e / rho_g times c^2
+// (c the cover of both fluids), comes from the excess p_e of the fluids' pressure over each
+// one's hydrostatic, p_j + rho_j g . (x_i - x_j), its gradient corrected to be exact for a
+// linear field: L^-1 sum_j V_j (p_e,j - pm) grad W_ij, pm their Shepard mean and L = sum_j V_j
+// grad W_ij (x_j - xm)^T the moments about the centroid xm. The excess vanishes at a free
+// water table, where the pore water's own pressure departs from hydrostatic over its surface
+// rows. With the drag n^2 mu / K per unit volume on both, the skeleton thus carries the whole
+// seepage force mu q / K in steady flow, and the pressure's work on it balances the pore
+// fluid's storage of the skeleton's own compression (`continuity`).
+fn pore_pressure_force(pi: Particle) -> vec2<f32> {
     let sup = support();
+    var fluid = 0.0;
     var water = 0.0;
     var own = 0.0;
+    var sum_pw = 0.0;
+    var sum_rw = vec2<f32>(0.0);
+    var sum_g = vec2<f32>(0.0);
+    var sum_pg = vec2<f32>(0.0);
+    var moments = vec4<f32>(0.0); // sum V grad W (x_j - x_i)^T: xx, xy, yx, yy
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
-            let pj = particles[sorted[k]];
+            let j = sorted[k];
+            let pj = particles[j];
             let phase_j = phase_of(pj.tag);
+            if (phase_j != SOIL && !is_fluid(phase_j)) {
+                continue;
+            }
+            let r = pi.pos - pj.pos;
+            let r2 = dot(r, r);
+            if (r2 >= sup.support2) {
+                continue;
+            }
+            let rr = sqrt(r2);
+            let vol = layer_volume(j, pj);
+            let vw = vol * kernel_w(rr, sup.h, params.kernel_norm, params.kernel);
+            if (phase_j == SOIL) {
+                own += vw;
+                continue;
+            }
+            fluid += vw;
             if (phase_j == WATER) {
-                water += volume_weight(pi.pos, pj, sup);
-            } else if (phase_j == SOIL) {
-                own += volume_weight(pi.pos, pj, sup);
+                water += vw;
+            }
+            let p_e = pj.p + pj.rho * dot(params.gravity, r);
+            sum_pw += vw * p_e;
+            sum_rw -= vw * r;
+            if (r2 > 0.0) {
+                let g = vol * kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel) * r;
+                sum_g += g;
+                sum_pg += p_e * g;
+                moments -= vec4<f32>(g.x * r.x, g.x * r.y, g.y * r.x, g.y * r.y);
             }
         }
     }
-    return -material(pi.tag).buoyancy * min(water / own, 1.0) * params.gravity;
+    if (fluid == 0.0) {
+        return vec2<f32>(0.0);
+    }
+    let pm = sum_pw / fluid;
+    let xm = sum_rw / fluid;
+    let l = moments - vec4<f32>(sum_g.x * xm.x, sum_g.x * xm.y, sum_g.y * xm.x, sum_g.y * xm.y);
+    let rhs = sum_pg - pm * sum_g;
+    var grad = rhs;
+    let det = l.x * l.w - l.y * l.z;
+    let tr = l.x + l.w;
+    if (det > MOMENT_DET_MIN * tr * tr) {
+        grad = vec2<f32>(l.w * rhs.x - l.y * rhs.y, l.x * rhs.y - l.z * rhs.x) / det;
+    }
+    let mat = material(pi.tag);
+    let cover = min(fluid / own, 1.0);
+    let excess = cover * cover * mat.solid / mat.rho0;
+    return -mat.buoyancy * min(water / own, 1.0) * params.gravity - excess * grad;
 }
 
 @compute @workgroup_size(WG)
@@ -142,8 +208,8 @@ fn soil_momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wor
         return;
     }
     var acc = soil_acceleration(i, pi) + body_force(pi);
-    if (material(pi.tag).buoyancy > 0.0) {
-        acc += soil_buoyancy(pi);
+    if (params.drag > 0.0 && material(pi.tag).solid > 0.0) {
+        acc += pore_pressure_force(pi);
     }
     rates[i].acc = acc;
 }
@@ -164,7 +230,9 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
     let visc_coef = 2.0 * (-mat.alpha * mat.c0 * sup.h);
     let lam_coef = 2.0 * mat.viscosity / pi.rho;
     let p_over_rho2_i = pi.p / (pi.rho * pi.rho);
-    let vol_i = pi.mass / pi.rho;
+    let n_i = porosity(i);
+    let vol_i = layer_volume(i, pi);
+    let fluid_mass_i = pi.mass / n_i;
     var acc = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
@@ -189,7 +257,7 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
             let s = kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
             let grad = r * s;
             let v = pi.vel - pj.vel;
-            let vol_j = pj.mass / pj.rho;
+            let vol_j = layer_volume(j, pj);
             if (!wall_j && phase_j != phase_i) {
                 // The other fluid (Hu & Adams 2006): (V_i^2 + V_j^2) / m_i times the pair's
                 // density-weighted pressure (rho_j p_i + rho_i p_j) / (rho_i + rho_j) and
@@ -197,7 +265,7 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
                 // The pressure gains the interface repulsion epsilon (|p_i| + |p_j|) (Monaghan
                 // & Rafiee 2013's term): each fluid's density only answers its own particles'
                 // approach, so without it nothing stops the other fluid's closing in.
-                let vv = (vol_i * vol_i + vol_j * vol_j) / pi.mass;
+                let vv = (vol_i * vol_i + vol_j * vol_j) / fluid_mass_i;
                 let p_ij = (pj.rho * pi.p + pi.rho * pj.p) / (pi.rho + pj.rho)
                     + params.interface_repulsion * (abs(pi.p) + abs(pj.p));
                 let mu_j = mat.other_viscosity;
@@ -213,7 +281,7 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
             // A wall meets the fluid as the fluid at the wall's pressure: its density in i's
             // material (`wall_state` wrote the wall material's), with its own volume.
             var rho_j = pj.rho;
-            var m_j = pj.mass;
+            var m_j = pj.mass / porosity(j);
             if (wall_j) {
                 if (material_of(pi.tag) != params.wall_material) {
                     rho_j = eos_density(pj.p, mat);

@@ -1,5 +1,6 @@
 // Neighbour cells, prepended (after common.wgsl) to the kernels that loop over neighbours.
-// Rust twin: `kernel::for_neighbours`. Needs `cell_start` and `cell_count` bound by the kernel.
+// Rust twin: `kernel::for_neighbours`. Needs `cell_start`, `cell_count` and `pore` declared by
+// the kernel.
 
 // Cells are 2h / CELL_REACH wide, so the kernel support spans CELL_REACH cells each way.
 const CELL_REACH: u32 = 2u;
@@ -36,13 +37,28 @@ fn support() -> Support {
     return Support(h, 4.0 * h * h, 0.01 * h * h, inv_h, params.kernel_norm * inv_h);
 }
 
-// V_j W_ij of neighbour pj at pi_pos: its volume times the kernel, 0 past the support. Twin:
-// `kernel::volume_weight`.
-fn volume_weight(pi_pos: vec2<f32>, pj: Particle, sup: Support) -> f32 {
+// The porosity n of particle j (`Pore`): the share of its volume its fluid fills; 1 outside
+// the soil, for soil and walls, and in scenes without drag (where `pore` holds one record).
+// Twin: `kernel::porosity`.
+fn porosity(j: u32) -> f32 {
+    if (params.drag > 0.0) {
+        return pore[j].porosity;
+    }
+    return 1.0;
+}
+
+// The volume particle j fills, m / (n rho): in a soil's pores its fluid fills n of it.
+fn layer_volume(j: u32, pj: Particle) -> f32 {
+    return pj.mass / (porosity(j) * pj.rho);
+}
+
+// V_j W_ij of neighbour j at pi_pos: its volume (`layer_volume`) times the kernel, 0 past the
+// support. Twin: `kernel::volume_weight`.
+fn volume_weight(pi_pos: vec2<f32>, j: u32, pj: Particle, sup: Support) -> f32 {
     let r = pi_pos - pj.pos;
     let r2 = dot(r, r);
     if (r2 >= sup.support2) {
         return 0.0;
     }
-    return pj.mass / pj.rho * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
+    return layer_volume(j, pj) * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
 }

@@ -21,6 +21,7 @@
 @group(0) @binding(10) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(7) var<storage, read_write> carry: array<Carry>;
+@group(0) @binding(20) var<storage, read> pore: array<Pore>;
 
 // Lind et al.'s anti-clumping weight.
 const CLUMP_R: f32 = 0.2;
@@ -75,14 +76,14 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
             grad_c += (1.0 + CLUMP_R * f2 * f2) * gw;
             div_r -= g * r2;
             if (phase_j == phase_i) {
-                grad_rho += pj.mass / pj.rho * (pj.rho - pi.rho) * gw;
+                grad_rho += layer_volume(j, pj) * (pj.rho - pi.rho) * gw;
             } else if (!wall_j) {
                 beside_other = true;
             }
         }
     }
     // Every lattice has the spacing dx, so each neighbour counts the rest volume dx^2.
-    let vol0 = pi.mass / mat.rho0;
+    let vol0 = pi.mass / (porosity(i) * mat.rho0);
     if (beside_other || vol0 * div_r < SURFACE_DIV) {
         return;
     }

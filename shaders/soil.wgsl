@@ -12,6 +12,7 @@
 @group(0) @binding(10) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(6) var<storage, read_write> soil: array<Soil>;
+@group(0) @binding(20) var<storage, read> pore: array<Pore>;
 
 struct Returned {
     stress: vec4<f32>,

@@ -17,7 +17,8 @@
 @group(0) @binding(10) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(5) var<storage, read_write> rates: array<Rate>;
-@group(0) @binding(20) var<storage, read_write> colour_grad: array<vec2<f32>>;
+@group(0) @binding(19) var<storage, read_write> colour_grad: array<vec2<f32>>;
+@group(0) @binding(20) var<storage, read> pore: array<Pore>;
 
 // A colour gradient below NORMAL_MIN / h gives no normal: the particle is too far from the
 // interface (few of the other fluid's particles at the edge of its support) for a direction.
@@ -44,13 +45,14 @@ fn colour_gradient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
         return;
     }
     let sup = support();
-    let vol_i = pi.mass / pi.rho;
+    let vol_i = layer_volume(i, pi);
     var grad = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
-            let pj = particles[sorted[k]];
+            let j = sorted[k];
+            let pj = particles[j];
             if (!other_fluid(pi.tag, pj.tag)) {
                 continue;
             }
@@ -61,7 +63,7 @@ fn colour_gradient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
             }
             let rr = sqrt(r2);
             let s = kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
-            let vol_j = pj.mass / pj.rho;
+            let vol_j = layer_volume(j, pj);
             grad += (vol_i * vol_i + vol_j * vol_j) * s * r;
         }
     }
@@ -119,7 +121,7 @@ fn surface_tension(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
             }
             let rr = sqrt(r2);
             let s = kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
-            let w = pj.mass / pj.rho * s;
+            let w = layer_volume(j, pj) * s;
             let dn = nj - ni;
             m += w * vec3<f32>(r.x * r.x, r.x * r.y, r.y * r.y);
             g += w * vec4<f32>(r.x * dn.x, r.x * dn.y, r.y * dn.x, r.y * dn.y);

@@ -14,6 +14,7 @@
 @group(0) @binding(10) var<storage, read> cell_start: array<u32>;
 @group(0) @binding(12) var<storage, read> sorted: array<u32>;
 @group(0) @binding(6) var<storage, read_write> soil: array<Soil>;
+@group(0) @binding(20) var<storage, read> pore: array<Pore>;
 
 @compute @workgroup_size(WG)
 fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -129,7 +130,7 @@ fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
             let pj = particles[j];
             let phase_j = phase_of(pj.tag);
             if (phase_j == WATER) {
-                water += volume_weight(pi.pos, pj, sup);
+                water += volume_weight(pi.pos, j, pj, sup);
                 continue;
             }
             if (phase_j != SOIL) {
@@ -147,7 +148,7 @@ fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
             sum_rho_r += pj.rho * w * r;
             sum_rho_b_r += pj.rho * material(pj.tag).buoyancy * w * r;
             sum_vw += pj.vel * w;
-            own += pj.mass / pj.rho * w;
+            own += layer_volume(j, pj) * w;
         }
     }
     var stress = vec4<f32>(0.0);

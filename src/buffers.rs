@@ -8,7 +8,7 @@ use std::mem::size_of;
 use bytemuck::Zeroable;
 
 use crate::records::RecordKind;
-use crate::state::{Carry, Control, Dispatch, Head, Health, Params, Particle, Rate, Soil};
+use crate::state::{Carry, Control, Dispatch, Head, Health, Params, Particle, Pore, Rate, Soil};
 
 /// How many elements a buffer holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -183,10 +183,11 @@ buffers! {
         DragDv drag_dv: [[f32; 2]] = Count::Coupled;
         /// The head zones with their levels over the current advance (written by the host).
         Heads heads: [Head] = Count::Heads;
-        /// Each soil and water particle's own-layer sum of V W (`own_volume_sum`).
-        OwnVolume own_volume: [f32] = Count::Coupled;
         /// Each fluid particle's gradient of the other fluid's colour (`colour_gradient`).
         ColourGrad colour_grad: [[f32; 2]] = Count::Capillary;
+        /// Each fluid particle's porosity and the skeleton's flux at it (`pore_state`), each
+        /// soil and fluid particle's own-layer sum of V W (`own_volume_sum`).
+        Pore pore: [Pore] = Count::Records(RecordKind::Pore);
     }
 }
 

@@ -4,7 +4,7 @@
 //! Same f32 arithmetic in the same order as the WGSL functions, so both backends agree to
 //! rounding.
 
-use crate::state::{KERNEL_WENDLAND_C2, MaterialParams, Params, Particle};
+use crate::state::{KERNEL_WENDLAND_C2, MaterialParams, Params, Particle, Pore};
 
 /// Smoothing kernel W(r, h) in 2D, support 2h: the cubic B-spline of the paper's Eq. (3)
 /// (`KERNEL_CUBIC_SPLINE`) or Wendland's C2 (`KERNEL_WENDLAND_C2`), which has no pairing
@@ -184,16 +184,39 @@ impl Support {
     }
 }
 
-/// V_j W_ij of neighbour `pj` at `pi_pos`: its volume times the kernel, 0 past the support
-/// (`neighbours.wgsl: volume_weight`).
+/// The porosity of particle `j` (`neighbours.wgsl: porosity`): its `Pore` record's in a scene
+/// with drag, else 1.
 #[inline(always)]
-pub fn volume_weight(pi_pos: [f32; 2], pj: &Particle, sup: &Support, params: &Params) -> f32 {
+pub fn porosity(pore: &[Pore], j: usize, params: &Params) -> f32 {
+    if params.drag > 0.0 {
+        pore[j].porosity
+    } else {
+        1.0
+    }
+}
+
+/// The volume a particle of porosity `n` fills, m / (n rho) (`neighbours.wgsl: layer_volume`).
+#[inline(always)]
+pub fn layer_volume(p: &Particle, n: f32) -> f32 {
+    p.mass / (n * p.rho)
+}
+
+/// V_j W_ij of neighbour `pj`, of porosity `n_j`, at `pi_pos`: its volume (`layer_volume`)
+/// times the kernel, 0 past the support (`neighbours.wgsl: volume_weight`).
+#[inline(always)]
+pub fn volume_weight(
+    pi_pos: [f32; 2],
+    pj: &Particle,
+    n_j: f32,
+    sup: &Support,
+    params: &Params,
+) -> f32 {
     let r = [pi_pos[0] - pj.pos[0], pi_pos[1] - pj.pos[1]];
     let r2 = dot(r, r);
     if r2 >= sup.support2 {
         return 0.0;
     }
-    pj.mass / pj.rho * kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel)
+    layer_volume(pj, n_j) * kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel)
 }
 
 /// Cells are 2h / `CELL_REACH` wide, so the kernel support spans `CELL_REACH` cells each way.

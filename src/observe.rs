@@ -11,12 +11,12 @@ use std::collections::HashMap;
 
 use crate::case::{Observer, Quantity, Scene};
 use crate::contour;
-use crate::kernel::{kernel_norm, kernel_w};
+use crate::kernel::{kernel_norm, kernel_w, layer_volume};
 use crate::params::params_for;
 use crate::physics::energy::soil_energy;
 use crate::records::RecordSet;
 use crate::snapshot::Snapshot;
-use crate::state::{AIR, Particle, SOIL, Soil, WATER, is_fluid, is_moving};
+use crate::state::{AIR, Particle, Pore, SOIL, Soil, WATER, is_fluid, is_moving};
 
 /// The moving particles an observer reads: all of them, those of a phase (every material of
 /// it), or those of one material.
@@ -91,7 +91,7 @@ pub fn evaluate(obs: &Observer, scene: &Scene, state: &Snapshot, t: f64, out: &m
             }
             None => f64::NAN,
         }),
-        _ => out.push(value(obs, scene, particles)),
+        _ => out.push(value(obs, scene, particles, state.records::<Pore>())),
     }
 }
 
@@ -104,8 +104,9 @@ pub fn observed(scene: &Scene, state: &Snapshot, t: f64, name: &str) -> Option<f
     out.first().copied()
 }
 
-/// Value of a one-column observer.
-fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
+/// Value of a one-column observer, from the particles and their pore records (where the scene
+/// has them and the observer reads them).
+fn value(obs: &Observer, scene: &Scene, particles: &[Particle], pore: Option<&[Pore]>) -> f64 {
     let moving = |material: Option<u32>| {
         let of = Select::material_or_all(material);
         particles.iter().filter(move |p| of.holds(p))
@@ -151,6 +152,7 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
         } => darcy_flux(
             scene,
             particles,
+            pore,
             m(*material),
             *fluid,
             *y,
@@ -179,14 +181,14 @@ fn value(obs: &Observer, scene: &Scene, particles: &[Particle]) -> f64 {
         Observer::RiseVelocity { material, .. } => {
             mass_mean(particles, m(*material), |p| p.vel[1] as f64)
         }
-        Observer::Circularity { material, .. } => circularity(scene, particles, m(*material)),
+        Observer::Circularity { material, .. } => circularity(scene, particles, pore, m(*material)),
         Observer::GasVolume {
             material, region, ..
-        } => gas_in_soil(scene, particles, m(*material), *region).0,
+        } => gas_in_soil(scene, particles, pore, m(*material), *region).0,
         Observer::GasSaturation {
             material, region, ..
         } => {
-            let (gas, pores) = gas_in_soil(scene, particles, m(*material), *region);
+            let (gas, pores) = gas_in_soil(scene, particles, pore, m(*material), *region);
             gas / pores
         }
         Observer::SurfaceProfile { .. }
@@ -207,12 +209,24 @@ fn mass_mean(particles: &[Particle], of: Select, f: impl Fn(&Particle) -> f64) -
     if mass > 0.0 { sum / mass } else { f64::NAN }
 }
 
-/// Perimeter of the circle of a material's area (the sum of its particles' volumes m / rho)
-/// over the length of its outline ([`contour::perimeter`]); NaN without particles.
-pub fn circularity(scene: &Scene, particles: &[Particle], of: Select) -> f64 {
-    let points: Vec<([f64; 2], f64)> = (particles.iter())
-        .filter(|p| of.holds(p))
-        .map(|p| ([p.pos[0] as f64, p.pos[1] as f64], (p.mass / p.rho) as f64))
+/// Perimeter of the circle of a material's area (the sum of the volumes m / (n rho) its
+/// particles fill, n from the `pore` records, 1 without them) over the length of its outline
+/// ([`contour::perimeter`]); NaN without particles.
+pub fn circularity(
+    scene: &Scene,
+    particles: &[Particle],
+    pore: Option<&[Pore]>,
+    of: Select,
+) -> f64 {
+    let n = |i: usize| pore.map_or(1.0, |q| q[i].porosity);
+    let points: Vec<([f64; 2], f64)> = (particles.iter().enumerate())
+        .filter(|(_, p)| of.holds(p))
+        .map(|(i, p)| {
+            (
+                [p.pos[0] as f64, p.pos[1] as f64],
+                layer_volume(p, n(i)) as f64,
+            )
+        })
         .collect();
     let area: f64 = points.iter().map(|p| p.1).sum();
     let outline = contour::perimeter(&points, scene.dx, scene.h, scene.kernel.id());
@@ -249,13 +263,13 @@ fn stations(scene: &Scene, [x0, x1]: [f64; 2]) -> impl Iterator<Item = f64> {
 
 /// Point indices binned in square cells of side `cell`: the candidates of a neighbour query
 /// within `cell` of a point lie in the 3 x 3 cells around it.
-struct Bins {
+pub(crate) struct Bins {
     cell: f64,
     grid: HashMap<(i64, i64), Vec<usize>>,
 }
 
 impl Bins {
-    fn new(points: impl Iterator<Item = [f64; 2]>, cell: f64) -> Bins {
+    pub(crate) fn new(points: impl Iterator<Item = [f64; 2]>, cell: f64) -> Bins {
         let mut bins = Bins {
             cell,
             grid: HashMap::new(),
@@ -275,7 +289,7 @@ impl Bins {
 
     /// The indices in the 3 x 3 cells around `p`: every point within `cell` of it, and some
     /// further.
-    fn around(&self, p: [f64; 2]) -> impl Iterator<Item = usize> + '_ {
+    pub(crate) fn around(&self, p: [f64; 2]) -> impl Iterator<Item = usize> + '_ {
         let (cx, cy) = self.key(p);
         (-1..=1)
             .flat_map(move |dx| (-1..=1).map(move |dy| (cx + dx, cy + dy)))
@@ -313,27 +327,36 @@ pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
 }
 
 /// Specific discharge of a pore `fluid` through the horizontal line at `y` across `span`, m/s,
-/// positive up: the mean over stations dx apart of the fluid's vertical velocity, which inside
-/// a saturated soil is the superficial u = q + v_s, less the soil's (NaN where neither is
-/// near).
+/// positive up: the mean over stations dx apart of q = n (v - v_s), the fluid's porosity n
+/// (from its `pore` records; 1 without them) times its pore velocity less the soil's, as n v
+/// and n interpolated over the fluid and v_s over the soil (NaN where neither is near).
 pub fn darcy_flux(
     scene: &Scene,
     particles: &[Particle],
+    pore: Option<&[Pore]>,
     soil: Select,
     fluid: Select,
     y: f64,
     span: [f64; 2],
 ) -> f64 {
-    let (mut sum, mut n) = (0.0, 0);
+    let n = |i: usize| pore.map_or(1.0, |q| q[i].porosity as f64);
+    let (mut sum, mut count) = (0.0, 0);
     for x in stations(scene, span) {
-        let u = probe(scene, particles, fluid, Quantity::Vy, [x, y]);
+        let nu = interpolate(scene, particles, fluid, [x, y], |i, p| {
+            n(i) * p.vel[1] as f64
+        });
+        let n_at = interpolate(scene, particles, fluid, [x, y], |i, _| n(i));
         let v = probe(scene, particles, soil, Quantity::Vy, [x, y]);
-        if u.is_finite() && v.is_finite() {
-            sum += u - v;
-            n += 1;
+        if nu.is_finite() && v.is_finite() {
+            sum += nu - n_at * v;
+            count += 1;
         }
     }
-    if n > 0 { sum / n as f64 } else { f64::NAN }
+    if count > 0 {
+        sum / count as f64
+    } else {
+        f64::NAN
+    }
 }
 
 /// Mean hydraulic gradient between the heights `[y0, y1]` across `span`, from the water's
@@ -515,11 +538,13 @@ pub fn porosity(scene: &Scene, p: &Particle) -> Option<f64> {
 
 /// The air in the pores of the soil `soil` selects inside `region` ([min, max], m), and those
 /// pores' volume, m^3 per metre: each air particle in the region whose soil cover
-/// sum_j V_j W_ij is at least 1/2 counts its volume times the cover-weighted porosity around
-/// it; the pores are sum_j n_j V_j over the soil particles in the region.
+/// sum_j V_j W_ij is at least 1/2 counts the volume it fills, m / (n rho) (n from the `pore`
+/// records, 1 without them), times the cover-weighted porosity around it; the pores are
+/// sum_j n_j V_j over the soil particles in the region.
 pub fn gas_in_soil(
     scene: &Scene,
     particles: &[Particle],
+    pore: Option<&[Pore]>,
     soil: Select,
     [min, max]: [[f64; 2]; 2],
 ) -> (f64, f64) {
@@ -538,7 +563,8 @@ pub fn gas_in_soil(
         .map(|(p, n)| n * (p.mass / p.rho) as f64)
         .sum();
     let mut gas = 0.0;
-    for a in particles.iter().filter(|p| p.phase() == AIR && inside(p)) {
+    let air = (particles.iter().enumerate()).filter(|(_, p)| p.phase() == AIR && inside(p));
+    for (k, a) in air {
         let (mut cover, mut n_sum) = (0.0f64, 0.0f64);
         for (p, n) in bins.around(position(a)).map(|k| grains[k]) {
             let d = [p.pos[0] - a.pos[0], p.pos[1] - a.pos[1]];
@@ -550,7 +576,8 @@ pub fn gas_in_soil(
             }
         }
         if cover >= 0.5 {
-            gas += (a.mass / a.rho) as f64 * n_sum / cover;
+            let n_a = pore.map_or(1.0, |q| q[k].porosity);
+            gas += layer_volume(a, n_a) as f64 * n_sum / cover;
         }
     }
     (gas, pores)

@@ -66,6 +66,17 @@ pub fn params_for(scene: &Scene) -> Params {
             // when the drag coefficient is set.
             if let (Some(seepage), Some(reference)) = (s.seepage, &drag) {
                 mp.buoyancy = seepage.buoyancy(reference.rho_w) as f32;
+                mp.solid = (1.0 - seepage.porosity) as f32;
+                // The skeleton feels the pore water's stiffness through its share of the pore
+                // pressure: its step and its artificial viscosity take the coupled speed
+                // sqrt(c0^2 + K_w / (n rho0)) (at the skeleton's own c0 the layered column's
+                // coarse sand oscillated at cfl 0.5 and settled at 0.4).
+                if let Some(w) = scene.first_of(WATER) {
+                    let n = seepage.porosity;
+                    let k_w = w.rho0 * w.c0 * w.c0;
+                    let extra = k_w / (n * m.rho0);
+                    mp.c0 = (m.c0 * m.c0 + extra).sqrt() as f32;
+                }
                 if seepage.law == ConductivityLaw::KozenyCarman {
                     mp.kozeny_solid = (1.0 - seepage.porosity) as f32;
                 }

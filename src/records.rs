@@ -1,12 +1,12 @@
 //! Per-phase record sets: a Pod record per particle that only scenes with that phase carry
-//! (soil stress now), stored beside the common particle records. Each kind names its buffer,
+//! (soil stress, the pore state of the fluid layer), stored beside the common particle records. Each kind names its buffer,
 //! its phase and its output fields, so snapshots, frames, pictures and the last-good copies
 //! handle every kind alike.
 
 use bytemuck::Pod;
 
 use crate::buffers::Buf;
-use crate::state::{SOIL, Soil};
+use crate::state::{Pore, SOIL, Soil, WATER};
 
 /// A kind of per-phase record set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -14,16 +14,20 @@ pub enum RecordKind {
     /// `state::Soil`: stress, artificial stress, plastic strain, shear rate; on walls the
     /// stress and velocity mirrored from the soil.
     Soil,
+    /// `state::Pore`: each fluid particle's porosity and the skeleton's flux at it, in scenes
+    /// whose soil and fluids exchange drag.
+    Pore,
 }
 
 impl RecordKind {
     /// Every kind.
-    pub const ALL: &'static [RecordKind] = &[RecordKind::Soil];
+    pub const ALL: &'static [RecordKind] = &[RecordKind::Soil, RecordKind::Pore];
 
     /// The phase whose particles own the records (walls may carry values for it too).
     pub fn phase(self) -> u32 {
         match self {
             RecordKind::Soil => SOIL,
+            RecordKind::Pore => WATER,
         }
     }
 
@@ -31,6 +35,7 @@ impl RecordKind {
     pub fn buffer(self) -> Buf {
         match self {
             RecordKind::Soil => Buf::Soil,
+            RecordKind::Pore => Buf::Pore,
         }
     }
 
@@ -38,6 +43,7 @@ impl RecordKind {
     fn fields(self, set: &RecordSet) -> Vec<Column> {
         match self {
             RecordKind::Soil => columns(set.get::<Soil>().expect("kind checked"), Soil::FIELDS),
+            RecordKind::Pore => columns(set.get::<Pore>().expect("kind checked"), Pore::FIELDS),
         }
     }
 }
@@ -62,6 +68,11 @@ impl Record for Soil {
         ("plastic_strain", "", |s| s.plastic_strain),
         ("shear_strain_rate", "1/s", |s| s.shear_rate),
     ];
+}
+
+impl Record for Pore {
+    const KIND: RecordKind = RecordKind::Pore;
+    const FIELDS: &'static [RecordField<Self>] = &[("porosity", "", |p| p.porosity)];
 }
 
 /// One output field over a run of particles: name, unit, components per particle, values.

@@ -136,7 +136,7 @@ pub static STEP: &[PassDef] = &[
         shader: "density",
         over: Over::Moving,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, RhoScratch,
+            Params, Control, Particles, CellCount, CellStart, Sorted, RhoScratch, Pore,
         ],
         twin: cpu::density::normalize_density,
         when: filtered,
@@ -164,7 +164,7 @@ pub static STEP: &[PassDef] = &[
         shader: "walls",
         over: Over::Walls,
         binds: &[
-            Params, Control, Particles, Soil, CellCount, CellStart, Sorted,
+            Params, Control, Particles, Soil, CellCount, CellStart, Sorted, Pore,
         ],
         twin: cpu::walls::wall_stress,
         when: walls_and_soil,
@@ -174,7 +174,7 @@ pub static STEP: &[PassDef] = &[
         shader: "momentum",
         over: Over::Fluid,
         binds: &[
-            Params, Control, Particles, Rates, CellCount, CellStart, Sorted,
+            Params, Control, Particles, Rates, CellCount, CellStart, Sorted, Pore,
         ],
         twin: cpu::momentum::momentum,
         when: fluid,
@@ -184,7 +184,7 @@ pub static STEP: &[PassDef] = &[
         shader: "momentum",
         over: Over::Soil,
         binds: &[
-            Params, Control, Particles, Rates, Soil, CellCount, CellStart, Sorted,
+            Params, Control, Particles, Rates, Soil, CellCount, CellStart, Sorted, Pore,
         ],
         twin: cpu::momentum::soil_momentum,
         when: soil,
@@ -194,7 +194,7 @@ pub static STEP: &[PassDef] = &[
         shader: "surface",
         over: Over::Fluid,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, ColourGrad,
+            Params, Control, Particles, CellCount, CellStart, Sorted, ColourGrad, Pore,
         ],
         twin: cpu::surface::colour_gradient,
         when: capillary,
@@ -204,7 +204,7 @@ pub static STEP: &[PassDef] = &[
         shader: "surface",
         over: Over::Fluid,
         binds: &[
-            Params, Control, Particles, Rates, CellCount, CellStart, Sorted, ColourGrad,
+            Params, Control, Particles, Rates, CellCount, CellStart, Sorted, ColourGrad, Pore,
         ],
         twin: cpu::surface::surface_tension,
         when: capillary,
@@ -238,7 +238,7 @@ pub static STEP: &[PassDef] = &[
         shader: "drag",
         over: Over::Moving,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, OwnVolume,
+            Params, Control, Particles, CellCount, CellStart, Sorted, Pore,
         ],
         twin: cpu::drag::own_volume_sum,
         when: drag,
@@ -248,7 +248,7 @@ pub static STEP: &[PassDef] = &[
         shader: "drag",
         over: Over::Moving,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate, OwnVolume,
+            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate, Pore,
         ],
         twin: cpu::drag::drag_coefficient,
         when: drag,
@@ -258,7 +258,7 @@ pub static STEP: &[PassDef] = &[
         shader: "drag",
         over: Over::Moving,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate, DragDv, OwnVolume,
+            Params, Control, Particles, CellCount, CellStart, Sorted, DragRate, DragDv, Pore,
         ],
         twin: cpu::drag::drag,
         when: drag,
@@ -269,6 +269,16 @@ pub static STEP: &[PassDef] = &[
         over: Over::Moving,
         binds: &[Params, Control, Particles, DragDv],
         twin: cpu::drag::commit_drag,
+        when: drag,
+    },
+    PassDef {
+        name: "pore_state",
+        shader: "drag",
+        over: Over::Fluid,
+        binds: &[
+            Params, Control, Particles, CellCount, CellStart, Sorted, Pore,
+        ],
+        twin: cpu::drag::pore_state,
         when: drag,
     },
     PassDef {
@@ -286,7 +296,7 @@ pub static STEP: &[PassDef] = &[
         shader: "density",
         over: Over::Moving,
         binds: &[
-            Params, Control, Particles, Rates, CellCount, CellStart, Sorted, DragRate,
+            Params, Control, Particles, Rates, CellCount, CellStart, Sorted, DragRate, Pore,
         ],
         twin: cpu::density::continuity,
         when: always,
@@ -296,7 +306,7 @@ pub static STEP: &[PassDef] = &[
         shader: "shift",
         over: Over::Fluid,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, Carry,
+            Params, Control, Particles, CellCount, CellStart, Sorted, Carry, Pore,
         ],
         twin: cpu::shift::shift,
         when: shifting,
@@ -314,7 +324,7 @@ pub static STEP: &[PassDef] = &[
         shader: "heads",
         over: Over::Fluid,
         binds: &[
-            Params, Control, Particles, CellCount, CellStart, Sorted, Heads,
+            Params, Control, Particles, CellCount, CellStart, Sorted, Heads, Pore,
         ],
         twin: cpu::heads::hold_heads,
         when: heads,

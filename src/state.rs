@@ -137,6 +137,31 @@ pub struct Carry {
     pub _pad: f32,
 }
 
+/// A particle's place in a mixture of soil and pore fluid: a fluid particle's porosity n (1
+/// outside the soil), the share of its volume the fluid fills, and the skeleton's velocity v_s
+/// around it (`pore_state`; soil and walls keep n = 1 and v_s = 0); and each soil and fluid
+/// particle's own-layer sum M = sum_j V_j W_ij (`own_volume_sum`). A fluid particle's own volume
+/// is m / (n rho) (rho the fluid's own density, m / rho the volume of its fluid alone) and it
+/// moves at the pore velocity v; the Darcy flux at it is n (v - v_s). 16 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct Pore {
+    pub skeleton_vel: [f32; 2],
+    pub porosity: f32,
+    pub own_volume: f32,
+}
+
+impl Default for Pore {
+    /// Outside the soil: all fluid, no skeleton.
+    fn default() -> Self {
+        Pore {
+            skeleton_vel: [0.0; 2],
+            porosity: 1.0,
+            own_volume: 0.0,
+        }
+    }
+}
+
 /// Most head zones a scene holds.
 pub const MAX_HEADS: u32 = 8;
 
@@ -195,7 +220,7 @@ pub struct MaterialParams {
     /// k_ref / k (k_ref the conductivity of the scene's first saturated soil; 0 for a dry
     /// soil), a fluid's mu / mu_w (its viscosity over the first water's). A pair of a soil a
     /// and a fluid b exchanges the drag C R_a R_b = mu_b / K_a per unit volume of the mixture
-    /// and unit superficial velocity, K_a = k_a mu_w / (rho_w |g|) the soil's intrinsic
+    /// and unit Darcy flux, K_a = k_a mu_w / (rho_w |g|) the soil's intrinsic
     /// permeability.
     pub resistivity: f32,
     /// Saturated soil: rho_w / rho_s, its buoyancy per unit gravity where water covers it.
@@ -213,7 +238,10 @@ pub struct MaterialParams {
     pub other_viscosity: f32,
     /// Soil: 1 for a rigid skeleton, held where it starts (`kick` keeps it at rest), else 0.
     pub rigid: f32,
-    pub _pad: [f32; 3],
+    /// Saturated soil: its solid fraction 1 - n0 at rho0 (a particle's is solid rho / rho0),
+    /// which the pore fluid around it does not fill; 0 for a dry soil and the fluids.
+    pub solid: f32,
+    pub _pad: [f32; 2],
 }
 
 /// Stress state of a soil particle (and, on walls, the stress and velocity extrapolated from
@@ -291,7 +319,7 @@ pub struct Params {
     /// epsilon (|p_i| + |p_j|) (0: none).
     pub interface_repulsion: f32,
     /// C = rho_w |g| / k_ref, the drag of Eq. (7) per unit volume of the mixture and unit
-    /// superficial velocity of the first water through the first saturated soil (kg/(m^3 s));
+    /// Darcy flux of the first water through the first saturated soil (kg/(m^3 s));
     /// each pair takes it times its members' `resistivity`. 0 unless the drag passes run.
     pub drag: f32,
     /// The material whose equation of state gives the walls' density from their pressure (the

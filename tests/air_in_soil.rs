@@ -4,8 +4,9 @@
 mod common;
 
 use sph3::case::Quantity;
+use sph3::kernel::layer_volume;
 use sph3::observe::{Select, observed, probe};
-use sph3::state::{AIR, Particle, SOIL, Soil, WATER};
+use sph3::state::{AIR, Particle, Pore, SOIL, Soil, WATER};
 use sph3::{BackendChoice, Scene, Simulation, Snapshot};
 
 const G: f64 = 9.81;
@@ -218,9 +219,9 @@ fn unsaturated_ground_rests_under_its_dry_and_buoyant_weight() {
 /// Gas spread through the sand (`cases/trapped_gas.json`: air on 0.131 of the pore sites of a
 /// region of the sand, evenly): the gas observers read on the start, where every soil particle
 /// has its reference porosity n0 and every air particle lies inside the sand. `gas_volume` is
-/// n0 m / rho summed over the air particles in the region, `gas_saturation` that over n0 m / rho
-/// of the soil particles there (0.099 for the case), both to rounding; no two air particles are
-/// side by side.
+/// n0 V summed over the air particles in the region (V = m / (n rho) the volume each fills),
+/// `gas_saturation` that over n0 V of the soil particles there (0.099 for the case), both to
+/// rounding; no two air particles are side by side.
 #[test]
 fn gas_observers_read_the_air_in_the_pores() {
     let scene = common::case_with("trapped_gas", |_| {});
@@ -238,12 +239,13 @@ fn gas_observers_read_the_air_in_the_pores() {
         let (x, y) = (p.pos[0] as f64, p.pos[1] as f64);
         (0.0..=0.05).contains(&x) && (0.02..=0.15).contains(&y)
     };
-    // The volumes m / rho of each phase's particles in the region (the gas compressed by the
-    // water's weight above it).
+    // The volumes m / (n rho) each phase's particles fill in the region (the gas compressed
+    // by the water's weight above it).
+    let pore = state.records::<Pore>().expect("pore records");
     let volume_of = |phase| {
-        (scene.particles.iter())
-            .filter(|p| p.phase() == phase && region(p))
-            .map(|p| (p.mass / p.rho) as f64)
+        (scene.particles.iter().enumerate())
+            .filter(|(_, p)| p.phase() == phase && region(p))
+            .map(|(k, p)| layer_volume(p, pore[k].porosity) as f64)
             .sum::<f64>()
     };
     let (gas, soil) = (volume_of(AIR), volume_of(SOIL));

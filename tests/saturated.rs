@@ -7,10 +7,11 @@ use sph3::buffers::Buf;
 use sph3::case::{ConductivityLaw, Quantity};
 use sph3::cpu::CpuBackend;
 use sph3::gpu::GpuBackend;
-use sph3::kernel::{kernel_norm, kernel_w};
+use sph3::kernel::{kernel_norm, kernel_w, layer_volume};
 use sph3::observe::{Select, darcy_flux, heave, probe, surface_height};
+use sph3::records::RecordSet;
 use sph3::schedule::pass;
-use sph3::state::{Particle, SOIL, Soil, WATER};
+use sph3::state::{Particle, Pore, SOIL, Soil, WATER};
 use sph3::{Scene, Simulation};
 
 /// Toyoura sand (VALIDATION.md section 4): porosity, hydraulic conductivity, grain density.
@@ -97,18 +98,18 @@ fn momentum(ps: &[Particle]) -> [f64; 2] {
     m
 }
 
-/// In a uniform mixture each phase's drag rate is beta = C / rho (C = rho_w g / k, rho the
-/// phase's density per unit volume: the dry density, and rho_w), and one implicit step takes
-/// the relative velocity from dv to dv / (1 + dt (beta_s + beta_w)) (backward Euler), at a step
-/// 40x the explicit limit and at one well inside it; the momentum the water loses is the
-/// momentum the soil gains.
+/// In a uniform mixture of porosity n the skeleton's drag rate is beta_s = n^2 C / rho_d and the
+/// water's beta_w = n C / rho_w (C = rho_w g / k, rho_d the skeleton's dry density, the water of
+/// mass n rho_w per unit volume), and one implicit step takes the relative velocity from dv to
+/// dv / (1 + dt (beta_s + beta_w)) (backward Euler), at a step 40x the explicit limit and at one
+/// well inside it; the momentum the water loses is the momentum the soil gains.
 #[test]
 fn drag_relaxes_a_uniform_mixture_by_backward_euler_and_conserves_momentum() {
     let v0 = 0.01;
     let scene = mixture([v0, 0.0]);
     let c = RHO_W * G / K;
     let rho_dry = (1.0 - N) * RHO_S;
-    assert_backward_euler(&scene, v0, c / rho_dry, c / RHO_W);
+    assert_backward_euler(&scene, v0, N * N * c / rho_dry, N * c / RHO_W);
 }
 
 /// A skeleton looser or denser than its material's porosity n0 (its particles' density (1 - n)
@@ -138,10 +139,20 @@ fn kozeny_carman_drag_follows_the_skeletons_porosity() {
             p.mass *= rho / p.rho;
             p.rho = rho;
         }
+        // The water fills the skeleton's new pores: porosity n, its particles' volume kept.
+        let mut pores = pore_records(&scene).to_vec();
+        for (p, q) in scene.particles.iter_mut().zip(&mut pores) {
+            if p.phase() == WATER {
+                p.mass *= n as f32 / q.porosity;
+                q.porosity = n as f32;
+            }
+        }
+        scene.records.retain(|set| set.get::<Pore>().is_none());
+        scene.records.push(RecordSet::of(&pores));
         let k = seepage.conductivity_at(n);
         eprintln!("{law:?}, n = {n}: k = {:.4} k0", k / K);
         let c = RHO_W * G / k;
-        assert_backward_euler(&scene, v0, c / rho as f64, c / RHO_W);
+        assert_backward_euler(&scene, v0, n * n * c / rho as f64, n * c / RHO_W);
     }
 }
 
@@ -180,7 +191,7 @@ fn assert_backward_euler(scene: &Scene, v0: f64, beta_s: f64, beta_w: f64) {
             }
             eprintln!(
                 "{backend}, dt = {dt:e} (dt (beta_s + beta_w) = {:.3}): {checked} interior \
-                 particles, drag rate within {:.2e} of C / rho, velocity within {:.2e} v0 of \
+                 particles, drag rate within {:.2e} of its closed form, velocity within {:.2e} v0 of \
                  backward Euler, momentum change {lost:.1e} of the total",
                 dt as f64 * (beta_s + beta_w),
                 worst_rate,
@@ -312,6 +323,7 @@ fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
     let q = darcy_flux(
         &scene,
         &ps,
+        None,
         Select::Phase(SOIL),
         Select::Phase(WATER),
         0.1,
@@ -325,6 +337,22 @@ fn darcy_flux_and_heave_read_the_seepage_and_the_rise() {
     assert!(
         (q - (u - v_s) as f64).abs() <= 1e-6 * (u as f64),
         "darcy_flux {q}"
+    );
+    // With the pore records the water moves at its pore velocity: q = n (u - v_s).
+    let pores = pore_records(&scene);
+    let q = darcy_flux(
+        &scene,
+        &ps,
+        Some(pores),
+        Select::Phase(SOIL),
+        Select::Phase(WATER),
+        0.1,
+        span,
+    );
+    let expect = N * (u - v_s) as f64;
+    assert!(
+        (q - expect).abs() <= 1e-5 * expect,
+        "darcy_flux {q} against {expect}"
     );
     assert!((h - rise as f64).abs() <= 1e-6, "heave {h}");
     assert_eq!(
@@ -344,53 +372,72 @@ fn head_at(scene: &Scene, ps: &[Particle], point: [f64; 2]) -> f64 {
     probe(scene, ps, Select::Phase(WATER), Quantity::Pressure, point) / (RHO_W * G) + point[1]
 }
 
-/// The drag on the skeleton summed over the soil above `y0`, per metre of depth, N/m (up
-/// positive): sum_i sum_j C V_i V_j W_ij / max(M_i, M_j) (v_j - v_i), M each particle's
-/// own-layer sum of V W, evaluated pair by pair in f64 from the particles.
-fn drag_on_soil_above(scene: &Scene, ps: &[Particle], y0: f64) -> f64 {
+/// The scene's initial pore records.
+fn pore_records(scene: &Scene) -> &[Pore] {
+    scene
+        .records
+        .iter()
+        .find_map(|set| set.get::<Pore>())
+        .expect("a scene with drag")
+}
+
+/// The drag on the skeleton summed over the soil between the heights `y0` and `y1`, per metre
+/// of depth, N/m (up positive): sum_i sum_j C n_j^2 V_i V_j W_ij / max(M_i, M_j) (v_j - v_i), n_j
+/// the water's porosity, V = m / (n rho), M each particle's own-layer sum of V W, evaluated pair
+/// by pair in f64 from the particles; and the soil's volume there, sum_i V_i.
+fn drag_on_soil_between(
+    scene: &Scene,
+    ps: &[Particle],
+    pore: &[Pore],
+    y0: f64,
+    y1: f64,
+) -> (f64, f64) {
     let (h, kind) = (scene.h as f32, scene.kernel.id());
     let norm = kernel_norm(h, kind);
     let w = |a: &Particle, b: &Particle| {
         let r = (a.pos[0] - b.pos[0]).hypot(a.pos[1] - b.pos[1]);
         kernel_w(r, h, norm, kind) as f64
     };
-    let vol = |p: &Particle| (p.mass / p.rho) as f64;
+    let n = |k: usize| pore[k].porosity;
+    let vol = |k: usize| layer_volume(&ps[k], n(k)) as f64;
     let layered = |p: &Particle| p.phase() == SOIL || p.phase() == WATER;
     let own: Vec<f64> = (ps.iter())
         .map(|a| {
-            let same = ps.iter().filter(|b| layered(a) && b.phase() == a.phase());
-            same.map(|b| vol(b) * w(a, b)).sum()
+            let same =
+                (ps.iter().enumerate()).filter(|(_, b)| layered(a) && b.phase() == a.phase());
+            same.map(|(k, b)| vol(k) * w(a, b)).sum()
         })
         .collect();
     let c = RHO_W * G / K;
-    let mut force = 0.0;
+    let (mut force, mut volume) = (0.0, 0.0);
     for (i, a) in ps.iter().enumerate() {
-        if a.phase() != SOIL || (a.pos[1] as f64) < y0 {
+        if a.phase() != SOIL || !(y0..y1).contains(&(a.pos[1] as f64)) {
             continue;
         }
+        volume += vol(i);
         for (j, b) in ps.iter().enumerate().filter(|(_, b)| b.phase() == WATER) {
             let wij = w(a, b);
             if wij > 0.0 {
-                force +=
-                    c * vol(a) * vol(b) * wij / own[i].max(own[j]) * (b.vel[1] - a.vel[1]) as f64;
+                force += c * (n(j) as f64).powi(2) * vol(i) * vol(j) * wij / own[i].max(own[j])
+                    * (b.vel[1] - a.vel[1]) as f64;
             }
         }
     }
-    force
+    (force, volume)
 }
 
 /// VALIDATION.md section 4, upward seepage at i = 0.5 i_cr: `cases/darcy_column.json` at
 /// t = 0.4 s (steady to within the slow drift the notes on the head zones describe). The flux
 /// through the middle of the sand is k i within 2 % (VALIDATION.md asks 1 %), i the gradient its
 /// pore pressures carry; the pore pressure is linear in height within 2 % of its drop across the
-/// sand's body; the drag on the skeleton above 0.03 m balances the head lost from there to the
-/// free water, gamma_w dh per unit width, within 2 %; the held head stays within 1 % of the set
-/// head loss, and the sand surface stays put.
+/// sand's body; the drag on the skeleton there is n of the seepage force, n gamma_w i per unit
+/// volume, within 2 % (its share 1 - n of the pore pressure's gradient carries the rest); the
+/// held head stays within 1 % of the set head loss, and the sand surface stays put.
 #[test]
 fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
     let scene = common::case_with("darcy_column", |_| {});
     let level = scene.heads[0].schedule[0][1];
-    let (width, span) = (0.1, [0.0, 0.1]);
+    let span = [0.0, 0.1];
     let v_scale = acoustic_speed(&scene, level);
     common::assert_gpu_window(&scene, 0.02, "Darcy column", RHO_W * G * level, v_scale);
     for backend in common::validation_backends() {
@@ -424,25 +471,29 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
         let linear = (ys.iter().zip(&heads))
             .map(|(y, h)| (RHO_W * G * (h - (mh + slope * (y - my)))).abs() / drop)
             .fold(0.0, f64::max);
-        let (base, top) = (mean_head(0.03), mean_head(0.175));
-        let drag = drag_on_soil_above(&scene, ps, 0.03) / (RHO_W * G * (base - top) * width) - 1.0;
+        let top = mean_head(0.175);
+        // In the sand's body, where n = n0, the drag per unit volume is n gamma_w i.
+        let (force, volume) =
+            drag_on_soil_between(&scene, ps, state.records::<Pore>().unwrap(), ys[0], ys[9]);
+        let drag = force / (N * RHO_W * G * -slope * volume) - 1.0;
         let held = (head_at(&scene, ps, [0.05, 0.01]) - level) / (level - top);
         let heave = observed(&scene, &state, sim.time(), "heave").unwrap();
         eprintln!(
             "{backend:?}: q = {q:.4e} m/s, i = {i:.4} ({:.3} i_cr), q / (k i) - 1 = {:+.2} %; \
-             pore pressure off its line by at most {:.2} % of its drop; drag over gamma_w dh \
-             - 1 = {:+.2} % (dh = {:.4} m); held head off by {:+.2} % of the head loss; heave \
+             pore pressure off its line by at most {:.2} % of its drop; drag in the body over \
+             n gamma_w i - 1 = {:+.2} % (i = {:.4} there); held head off by {:+.2} % of the head loss; heave \
              {:.3} dx; flux across the whole width {:.4e}",
             i / 0.971,
             100.0 * darcy,
             100.0 * linear,
             100.0 * drag,
-            base - top,
+            -slope,
             100.0 * held,
             heave / scene.dx,
             sph3::observe::darcy_flux(
                 &scene,
                 ps,
+                state.records::<Pore>(),
                 Select::Phase(SOIL),
                 Select::Phase(WATER),
                 0.085,
@@ -460,7 +511,7 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
         );
         assert!(
             drag.abs() <= 0.02,
-            "{backend:?}: drag / (gamma_w dh) - 1 = {drag:.4}"
+            "{backend:?}: drag / (n gamma_w i) - 1 = {drag:.4}"
         );
         assert!(
             held.abs() <= 0.01,

@@ -11,7 +11,7 @@ use sph3::gpu::shaders;
 use sph3::schedule::{self, Over};
 use sph3::state::{
     self, Carry, Control, Dispatch, Head, Health, KERNEL_WENDLAND_C2, MaterialParams, Params,
-    Particle, Rate, Soil, WALL_FREE_SLIP, WALL_NO_SLIP,
+    Particle, Pore, Rate, Soil, WALL_FREE_SLIP, WALL_NO_SLIP,
 };
 
 fn struct_layout(module: &naga::Module, name: &str) -> Option<(u32, Vec<(String, u32)>)> {
@@ -130,6 +130,16 @@ fn shared_structs_match_rust_layout() {
                     offset_of!(MaterialParams, other_viscosity),
                 ),
                 ("rigid", offset_of!(MaterialParams, rigid)),
+                ("solid", offset_of!(MaterialParams, solid)),
+            ],
+        ),
+        (
+            "Pore",
+            size_of::<Pore>(),
+            vec![
+                ("skeleton_vel", offset_of!(Pore, skeleton_vel)),
+                ("porosity", offset_of!(Pore, porosity)),
+                ("own_volume", offset_of!(Pore, own_volume)),
             ],
         ),
         (

@@ -11,6 +11,7 @@ use super::schema::CaseFile;
 use super::{bodies, controls, heads, materials, observers, walls};
 use crate::error::{Error, Result};
 use crate::memory;
+use crate::records::RecordSet;
 use crate::state::SOIL;
 
 /// How far a scene's set-up has come: lattice sites tested so far, of `total`.
@@ -104,7 +105,7 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
     let run = controls::run_controls(&case.run)?;
     let observers = observers::observers(&case, &materials)?;
     let heads = heads::heads(&case, &materials)?;
-    Ok(Scene {
+    let mut scene = Scene {
         name: case.name,
         description: case.description,
         domain: case.domain,
@@ -123,5 +124,12 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
         interface_repulsion,
         run,
         observers,
-    })
+    };
+    // The pore fluid fills n of its sites' volume: its mass and the pore records.
+    if scene.drag() {
+        let params = crate::params::params_for(&scene);
+        let pores = crate::physics::pore::initial(&mut scene.particles, &params);
+        scene.records.push(RecordSet::of(&pores));
+    }
+    Ok(scene)
 }

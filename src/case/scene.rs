@@ -125,10 +125,9 @@ pub struct Seepage {
 }
 
 impl Seepage {
-    /// C = rho_w |g| / k: the drag per unit volume of the mixture, F = C (u - v_s) on the soil,
-    /// with u the superficial velocity of the water layer, so that u - v_s is Darcy's flux
-    /// q = n (v_w - v_s) and F the seepage force gamma_w q / k (the paper's Eq. 7 with v_w the
-    /// pore velocity).
+    /// C = rho_w |g| / k: the drag per unit volume of the mixture, F = C q on the soil, q =
+    /// n (v_w - v_s) Darcy's flux (v_w the pore water's velocity), so that F is the seepage
+    /// force gamma_w q / k (the paper's Eq. 7); the water takes -n C q.
     pub fn drag(&self, rho_w: f64, g: f64) -> f64 {
         rho_w * g / self.conductivity
     }
@@ -341,11 +340,16 @@ impl Observer {
         }
     }
 
-    /// Whether it reads the per-phase records (plastic strain, stresses) besides the particles.
+    /// Whether it reads the per-phase records (plastic strain, stresses, the pore fluid's
+    /// porosity) besides the particles.
     pub fn needs_records(&self) -> bool {
         matches!(
             self,
             Observer::BlockEdge { .. }
+                | Observer::DarcyFlux { .. }
+                | Observer::Circularity { .. }
+                | Observer::GasVolume { .. }
+                | Observer::GasSaturation { .. }
                 | Observer::Probe {
                     quantity: Quantity::Stress(_),
                     ..

@@ -8,13 +8,14 @@ use super::lanes::{
     Fields, GROUP, Inputs, LANES, LaneLoop, for_cell_chunks, lane_pass, lane_sum, lanes,
 };
 use crate::kernel::{
-    Support, dot, eos_pressure, for_neighbours, hydrostatic_coef, hydrostatic_slope,
-    kernel_grad_of, kernel_w, pow5,
+    self, Support, dot, eos_pressure, for_neighbours, hydrostatic_coef, hydrostatic_slope,
+    kernel_grad_of, kernel_w, layer_volume, pow5,
 };
-use crate::state::{Control, Params, Particle, SOIL, is_fluid, is_moving, is_wall, phase_of};
+use crate::state::{Control, Params, Particle, Pore, SOIL, is_fluid, is_moving, is_wall, phase_of};
 
 /// Density rate from the kicked velocities (over walls, the own phase, every material of it,
-/// and, for a fluid, the other fluid), with hydrostatically corrected delta-SPH diffusion within a material (off
+/// and, for a fluid, the other fluid; in a soil's pores -(rho / n) div u, u the mixture's flux
+/// `mixture_flux`), with hydrostatically corrected delta-SPH diffusion within a material (off
 /// between pore-water pairs).
 /// Gathers `view` from the particles first, then runs the lane loop of `continuity_rates`.
 pub fn continuity(s: &mut State) {
@@ -56,6 +57,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
         params,
         particles,
         drag_rate,
+        pore,
         view,
         cell_count,
         cell_start,
@@ -72,8 +74,11 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
     let mut pis = [Particle::default(); N];
     let (mut delta_coef, mut delta_on, mut hydro_coef) = ([0.0f32; N], [false; N], [0.0f32; N]);
     let mut fluid_i = [false; N];
+    let (mut u_i, mut n_i) = ([[0.0f32; 2]; N], [1.0f32; N]);
     for q in 0..N {
         let pi = particles[ids[q]];
+        n_i[q] = kernel::porosity(pore, ids[q], params);
+        u_i[q] = mixture_flux(pi.vel, pore, ids[q], params);
         let mat = params.materials[pi.material() as usize];
         pis[q] = pi;
         delta_coef[q] = 2.0 * mat.delta * h * mat.c0;
@@ -124,9 +129,9 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
                     let rr = r2.sqrt();
                     // grad W = r s: the sums take r . v and r . r times s (as the WGSL loop does).
                     let s = kernel_grad_of::<WENDLAND>(rr, 1.0 / rr, inv_h, norm_h);
-                    // The view holds walls at rest (zero velocity), as the WGSL loop sets them.
-                    let flux =
-                        pi.rho * vol[l] * (s * dot([pi.vel[0] - vx[l], pi.vel[1] - vy[l]], r));
+                    // The view holds the mixture's flux, walls at rest, as the WGSL loop sets them.
+                    let u = u_i[q];
+                    let flux = pi.rho * vol[l] * (s * dot([u[0] - vx[l], u[1] - vy[l]], r));
                     // psi = (rho_j - rho_i) + hydrostatic_slope (g . r), times s^5 = (rho_i +
                     // rho_j)^5 so that its division joins the one by r^2 + eps.
                     let s5 = pow5(pi.rho + rho[l]);
@@ -142,9 +147,25 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
     );
     let mut out = [0.0f32; GROUP];
     for q in 0..N {
-        out[q] = lane_sum(flux_sum[q]) + lane_sum(diffusion_sum[q]);
+        out[q] = lane_sum(flux_sum[q]) / n_i[q] + lane_sum(diffusion_sum[q]);
     }
     out
+}
+
+/// The mixture's volume flux at particle `j` moving at `v`, n v + (1 - n) v_s (`density.wgsl:
+/// mixture_flux`): `v` itself outside the soil, for soil and walls, and in scenes without drag.
+#[inline(always)]
+pub fn mixture_flux(v: [f32; 2], pore: &[Pore], j: usize, params: &Params) -> [f32; 2] {
+    if params.drag > 0.0 {
+        let q = pore[j];
+        let s = 1.0 - q.porosity;
+        [
+            q.porosity * v[0] + s * q.skeleton_vel[0],
+            q.porosity * v[1] + s * q.skeleton_vel[1],
+        ]
+    } else {
+        v
+    }
 }
 
 fn filter_due(params: &Params, control: &Control) -> bool {
@@ -162,7 +183,7 @@ pub fn normalize_density(s: &mut State) {
     if !filter_due(&b.params, &b.control) {
         return;
     }
-    let (params, particles) = (&b.params, &b.particles);
+    let (params, particles, pore) = (&b.params, &b.particles, &b.pore);
     let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
     let Support { h, support2, .. } = Support::of(params);
     let span = b.dispatch.range();
@@ -188,8 +209,8 @@ pub fn normalize_density(s: &mut State) {
                 if r2 >= support2 {
                     return;
                 }
-                let vol_w =
-                    pj.mass / pj.rho * kernel_w(r2.sqrt(), h, params.kernel_norm, params.kernel);
+                let vol_w = layer_volume(&pj, kernel::porosity(pore, j, params))
+                    * kernel_w(r2.sqrt(), h, params.kernel_norm, params.kernel);
                 let slope = hydrostatic_slope(pi.rho, pj.rho, mat);
                 num += (pj.rho + slope * dot(params.gravity, r)) * vol_w;
                 den += vol_w;

@@ -1,5 +1,6 @@
 //! CPU twin of `shaders/drag.wgsl`: the pairwise implicit drag of Eq. (7) between the soil and
-//! its pore fluids (water and air), its neighbour loops in lanes (`lanes.rs`).
+//! its pore fluids (water and air) and the pore state of the fluid layer, its neighbour loops
+//! in lanes (`lanes.rs`).
 
 use rayon::prelude::*;
 
@@ -8,8 +9,8 @@ use super::lanes::{
     CellView, Fields, GROUP, Inputs, LANES, LaneLoop, Lanes, for_cell_chunks, lane_results,
     lane_sum, lanes,
 };
-use crate::kernel::{Support, dot, kernel_w_of};
-use crate::state::{AIR, Params, Particle, SOIL, WATER, phase_of};
+use crate::kernel::{Support, dot, kernel_w_of, porosity};
+use crate::state::{AIR, Params, Particle, Pore, SOIL, WATER, is_fluid, phase_of};
 
 /// The phases a particle of `tag` exchanges drag with, as a mask of bits `1 << phase`: the
 /// fluids (water and air) for soil, soil for a fluid, none (0) for walls and removed particles.
@@ -83,6 +84,16 @@ fn pair_resistivity(view: &CellView, k0: usize, res_i: f32, varies: bool) -> Lan
     lanes(&view.resistivity, k0).map(|r| res_i * r)
 }
 
+/// R_i R_j n_i n_j^2 of the lanes of the chunk at `k0` for a particle of resistivity `res_i`
+/// and porosity `n_i`: the pair's resistivity times what its fluid's porosity makes of the drag
+/// rate on i (`drag.wgsl: pair_porosity`).
+#[inline(always)]
+fn pair_factor(view: &CellView, k0: usize, res_i: f32, varies: bool, n_i: f32) -> Lanes {
+    let res = pair_resistivity(view, k0, res_i, varies);
+    let n_j = lanes(&view.porosity, k0);
+    std::array::from_fn(|l| res[l] * (n_i * (n_j[l] * n_j[l])))
+}
+
 /// The drag passes' lane loops: one per pass, over the first `N` of a cell's group.
 #[derive(Clone, Copy)]
 enum DragLoop {
@@ -108,7 +119,7 @@ impl LaneLoop for DragLoop {
             params,
             particles,
             drag_rate: beta,
-            own_volume: own,
+            pore,
             view,
             cell_count,
             cell_start,
@@ -121,10 +132,12 @@ impl LaneLoop for DragLoop {
         let mut target = [0u32; N];
         let mut inv_own = [0.0f32; N];
         let mut res = [0.0f32; N];
+        let mut n_i = [1.0f32; N];
         for q in 0..N {
             pis[q] = particles[ids[q]];
+            n_i[q] = porosity(pore, ids[q], params);
             res[q] = resistivity(&pis[q], params);
-            inv_own[q] = 1.0 / own.get(ids[q]).copied().unwrap_or(0.0);
+            inv_own[q] = 1.0 / pore.get(ids[q]).map_or(0.0, |p| p.own_volume);
             let mask = partners(pis[q].tag);
             target[q] = match self {
                 DragLoop::Own if mask != 0 => 1 << pis[q].phase(),
@@ -156,7 +169,7 @@ impl LaneLoop for DragLoop {
                         }
                         DragLoop::Coefficient { varies } => {
                             let inv_own_j = lanes(&view.inv_own, k0);
-                            let res_j = pair_resistivity(view, k0, res[q], varies);
+                            let res_j = pair_factor(view, k0, res[q], varies, n_i[q]);
                             for l in 0..LANES {
                                 sx[l] += w[l] * inv_own[q].min(inv_own_j[l]) * res_j[l];
                             }
@@ -164,7 +177,7 @@ impl LaneLoop for DragLoop {
                         DragLoop::Exchange { dt, varies } => {
                             let inv_own_j = lanes(&view.inv_own, k0);
                             let beta_j = lanes(&view.beta, k0);
-                            let res_j = pair_resistivity(view, k0, res[q], varies);
+                            let res_j = pair_factor(view, k0, res[q], varies, n_i[q]);
                             let (vx, vy) = (lanes(&view.vx, k0), lanes(&view.vy, k0));
                             for l in 0..LANES {
                                 let vol_w = w[l] * inv_own[q].min(inv_own_j[l]) * res_j[l];
@@ -199,13 +212,13 @@ pub fn own_volume_sum(s: &mut State) {
     }
     for (i, [own, _]) in lane_results(s, Fields::Drag, DragLoop::Own) {
         if partners(s.buf.particles[i].tag) != 0 {
-            s.buf.own_volume[i] = own;
+            s.buf.pore[i].own_volume = own;
         }
     }
 }
 
-/// beta_i = C R_i sum_j R_j V_j W_ij / max(M_i, M_j) / rho_i (R the `resistivity`) over each
-/// soil and fluid particle's partners.
+/// beta_i = C R_i sum_j R_j n_i n_j^2 V_j W_ij / max(M_i, M_j) / rho_i (R the `resistivity`, n
+/// the porosity) over each soil and fluid particle's partners.
 pub fn drag_coefficient(s: &mut State) {
     if s.buf.control.dt == 0.0 {
         return;
@@ -224,8 +237,8 @@ pub fn drag_coefficient(s: &mut State) {
     }
 }
 
-/// dv_i = dt C / rho_i sum_j R_i R_j V_j W_ij / max(M_i, M_j) (v_j - v_i) / (1 + dt (beta_i +
-/// beta_j)).
+/// dv_i = dt C / rho_i sum_j R_i R_j n_i n_j^2 V_j W_ij / max(M_i, M_j) (v_j - v_i) / (1 + dt
+/// (beta_i + beta_j)).
 pub fn drag(s: &mut State) {
     let dt = s.buf.control.dt;
     if dt == 0.0 {
@@ -259,4 +272,92 @@ pub fn commit_drag(s: &mut State) {
                 p.vel[1] += dv[1];
             }
         });
+}
+
+/// The lane loop of `pore_state`: sum_j V_j W_ij, S = sum_j s_j V_j W_ij and F = sum_j s_j
+/// V_j W_ij v_j over the soil around each fluid particle.
+struct PoreLoop;
+
+impl LaneLoop for PoreLoop {
+    type Out = [f32; 4];
+
+    #[inline(always)]
+    fn sums<const N: usize, const WENDLAND: bool>(
+        &self,
+        input: &Inputs,
+        cell: [i32; 2],
+        ids: [usize; GROUP],
+    ) -> [[f32; 4]; GROUP] {
+        let Inputs {
+            params,
+            particles,
+            view,
+            cell_count,
+            cell_start,
+            ..
+        } = *input;
+        let sup = Support::of(params);
+        let norm = params.kernel_norm;
+        let mut acc = [[[0.0f32; LANES]; 4]; N];
+        let fluid: [bool; N] = std::array::from_fn(|q| is_fluid(particles[ids[q]].phase()));
+        for_cell_chunks(
+            cell,
+            params,
+            cell_start,
+            cell_count,
+            #[inline(always)]
+            |k0, end| {
+                let (solid, vx, vy) = (
+                    lanes(&view.solid, k0),
+                    lanes(&view.vx, k0),
+                    lanes(&view.vy, k0),
+                );
+                for q in 0..N {
+                    if !fluid[q] {
+                        continue;
+                    }
+                    let pos = particles[ids[q]].pos;
+                    let w = volume_weights::<WENDLAND>(view, k0, end, pos, 1 << SOIL, &sup, norm);
+                    let [cover, solid_sum, fx, fy] = &mut acc[q];
+                    for l in 0..LANES {
+                        let ws = w[l] * solid[l];
+                        cover[l] += w[l];
+                        solid_sum[l] += ws;
+                        fx[l] += ws * vx[l];
+                        fy[l] += ws * vy[l];
+                    }
+                }
+            },
+        );
+        let mut out = [[0.0f32; 4]; GROUP];
+        for q in 0..N {
+            out[q] = acc[q].map(lane_sum);
+        }
+        out
+    }
+}
+
+/// Each fluid particle's porosity n = 1 - S / max(M_i, sum_j V_j W_ij) and the skeleton's
+/// velocity F / S around it (`PoreLoop`), from the soil as it moves after the drag.
+pub fn pore_state(s: &mut State) {
+    if s.buf.control.dt == 0.0 {
+        return;
+    }
+    let sums = lane_results(s, Fields::Drag, PoreLoop);
+    let b = &mut s.buf;
+    for (i, [cover, solid, fx, fy]) in sums {
+        if is_fluid(b.particles[i].phase()) {
+            let own = b.pore[i].own_volume;
+            let skeleton_vel = if solid > 0.0 {
+                [fx / solid, fy / solid]
+            } else {
+                [0.0; 2]
+            };
+            b.pore[i] = Pore {
+                skeleton_vel,
+                porosity: 1.0 - solid / own.max(cover),
+                own_volume: own,
+            };
+        }
+    }
 }

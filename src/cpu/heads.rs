@@ -3,7 +3,7 @@
 //! volume at that density.
 
 use super::{State, simd};
-use crate::kernel::{Support, dot, eos_density, for_neighbours, kernel_w};
+use crate::kernel::{Support, dot, eos_density, for_neighbours, kernel_w, porosity};
 use crate::state::{AIR, Head, is_fluid, is_wall};
 
 /// The first head zone of `phase` that holds `pos`, if any.
@@ -21,7 +21,7 @@ pub fn hold_heads(s: &mut State) {
     if b.control.dt == 0.0 {
         return;
     }
-    let (params, control, src) = (&b.params, &b.control, &b.particles);
+    let (params, control, src, pore) = (&b.params, &b.control, &b.particles, &b.pore);
     let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
     let zones = &b.heads[..params.n_heads as usize];
     let g = dot(params.gravity, params.gravity).sqrt();
@@ -53,7 +53,9 @@ pub fn hold_heads(s: &mut State) {
             (mat.rho0 * g * (level - pi.pos[1])).max(0.0)
         } + pb;
         let rho = eos_density(pressure, mat, pb);
-        Some((rho, pressure, mat.rho0 * z.lattice_sum / sum_w))
+        // In a soil's pores its fluid fills n of that volume.
+        let n = porosity(pore, i, params);
+        Some((rho, pressure, n * mat.rho0 * z.lattice_sum / sum_w))
     });
     for (p, held) in b.particles[span].iter_mut().zip(held) {
         if let Some((rho, pressure, mass)) = held {

@@ -18,8 +18,8 @@ use super::{State, simd};
 use crate::kernel::for_neighbour_rows;
 use std::ops::Range;
 
-use crate::kernel::eos_density;
-use crate::state::{KERNEL_WENDLAND_C2, Params, Particle, Rate, is_moving, is_wall};
+use crate::kernel::{self, eos_density};
+use crate::state::{KERNEL_WENDLAND_C2, Params, Particle, Pore, Rate, SOIL, is_moving, is_wall};
 
 /// Width of a lane chunk.
 pub const LANES: usize = 8;
@@ -39,9 +39,10 @@ pub struct CellView {
     pub rho: Vec<f32>,
     /// p / rho^2, bit-identical to the per-pair quotient of the WGSL loop.
     pub p_over_rho2: Vec<f32>,
-    /// m / rho, likewise.
+    /// The volume m / (n rho) (`kernel::layer_volume`), likewise.
     pub vol: Vec<f32>,
-    /// Momentum: the mass water meets, rho V for a wall (the fluid at the wall's pressure).
+    /// Momentum: the mass water meets, m / n (its fluid per volume of fluid), rho V for a wall
+    /// (the fluid at the wall's pressure).
     pub mass: Vec<f32>,
     /// Walls: their unit normal into the fluid (`wall_state`); zero for the rest.
     pub nx: Vec<f32>,
@@ -54,6 +55,10 @@ pub struct CellView {
     pub beta: Vec<f32>,
     /// Drag: each particle's resistivity (`drag::resistivity`).
     pub resistivity: Vec<f32>,
+    /// Drag: each particle's porosity (`Pore`; 1 for soil and walls), and a soil particle's
+    /// solid fraction solid rho / rho0 (0 for the rest).
+    pub porosity: Vec<f32>,
+    pub solid: Vec<f32>,
     /// Momentum in a scene with air: pressure; a wall's density in air at its pressure (the
     /// density an air particle meets it with), p / rho^2 and rho V at it; the others' own.
     pub p: Vec<f32>,
@@ -71,23 +76,24 @@ pub enum Fields {
     /// tag; with `air` (a scene with air: the id of an air material, whose equation of state
     /// every air material shares), pressure and what air meets at a wall too.
     Momentum { air: Option<u32> },
-    /// Continuity: positions, velocities (zero for walls), density, volume, pore flag and tag.
+    /// Continuity: positions, the mixture's flux n v + (1 - n) v_s in place of the velocities
+    /// (zero for walls), density, volume, pore flag and tag.
     Continuity,
-    /// The drag passes: positions, velocities, volume, own-layer sum, drag rate, resistivity and
-    /// tag.
+    /// The drag passes: positions, velocities, volume, own-layer sum, drag rate, resistivity,
+    /// porosity, solid fraction and tag.
     Drag,
 }
 
 /// The view's fields over one range of slots.
 struct FieldsMut<'a> {
-    f32s: [&'a mut [f32]; 18],
+    f32s: [&'a mut [f32]; 20],
     tag: &'a mut [u32],
 }
 
 impl<'a> FieldsMut<'a> {
     fn split_at(self, mid: usize) -> (FieldsMut<'a>, FieldsMut<'a>) {
-        let mut lo: [&'a mut [f32]; 18] = Default::default();
-        let mut hi: [&'a mut [f32]; 18] = Default::default();
+        let mut lo: [&'a mut [f32]; 20] = Default::default();
+        let mut hi: [&'a mut [f32]; 20] = Default::default();
         for (k, v) in self.f32s.into_iter().enumerate() {
             (lo[k], hi[k]) = v.split_at_mut(mid);
         }
@@ -107,9 +113,10 @@ pub struct Sources<'a> {
     pub particles: &'a [Particle],
     /// Walls' normals (`wall_state`).
     pub rates: &'a [Rate],
-    /// Drag rates and own-layer sums: one per particle in scenes with drag, else none.
+    /// Drag rates: one per particle in scenes with drag, else none.
     pub drag_rate: &'a [f32],
-    pub own_volume: &'a [f32],
+    /// The pore records with the own-layer sums (one in a scene without drag).
+    pub pore: &'a [Pore],
 }
 
 /// Writes `particles[sorted[k]]` (and, for momentum, a wall's normal from `rates`) into slot k
@@ -129,7 +136,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         particles,
         rates,
         drag_rate,
-        own_volume,
+        pore,
     } = src;
     let coupled = drag_rate.len() == particles.len();
     let [
@@ -143,7 +150,7 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         mass,
         nx,
         ny,
-        pore,
+        pore_flag,
         pressure,
         rho_air,
         p_over_rho2_air,
@@ -151,18 +158,21 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
         inv_own,
         beta,
         resistivity,
+        porosity,
+        solid,
     ] = out.f32s;
     for (k, &j) in sorted.iter().enumerate() {
         let p = particles[j as usize];
         (x[k], y[k], vx[k], vy[k], rho[k]) = (p.pos[0], p.pos[1], p.vel[0], p.vel[1], p.rho);
         out.tag[k] = p.tag;
+        let n = kernel::porosity(pore, j as usize, params);
         match fields {
             Fields::Momentum { air } => {
                 p_over_rho2[k] = p.p / (p.rho * p.rho);
-                vol[k] = p.mass / p.rho;
+                vol[k] = kernel::layer_volume(&p, n);
                 let wall = is_wall(p.phase());
                 // The WGSL loop's rho_j (m_j / rho_j) for a wall, as water meets it.
-                mass[k] = if wall { p.rho * vol[k] } else { p.mass };
+                mass[k] = if wall { p.rho * vol[k] } else { p.mass / n };
                 let normal = if wall {
                     rates[j as usize].acc
                 } else {
@@ -176,28 +186,38 @@ fn gather_range(out: FieldsMut, src: Sources, sorted: &[u32], fields: Fields) {
                         let rho = eos_density(p.p, air, params.background_pressure);
                         (rho, rho * vol[k])
                     } else {
-                        (p.rho, p.mass)
+                        (p.rho, p.mass / n)
                     };
                     p_over_rho2_air[k] = p.p / (rho_air[k] * rho_air[k]);
                 }
             }
             Fields::Continuity => {
-                vol[k] = p.mass / p.rho;
-                pore[k] = if coupled && drag_rate[j as usize] > 0.0 {
+                vol[k] = kernel::layer_volume(&p, n);
+                pore_flag[k] = if coupled && drag_rate[j as usize] > 0.0 {
                     1.0
                 } else {
                     0.0
                 };
                 // Walls are at rest in the continuity equation.
-                if is_wall(p.phase()) {
-                    (vx[k], vy[k]) = (0.0, 0.0);
-                }
+                [vx[k], vy[k]] = if is_wall(p.phase()) {
+                    [0.0; 2]
+                } else {
+                    super::density::mixture_flux(p.vel, pore, j as usize, params)
+                };
             }
             Fields::Drag => {
-                vol[k] = p.mass / p.rho;
-                let of = |v: &[f32]| v.get(j as usize).copied().unwrap_or(0.0);
-                (inv_own[k], beta[k]) = (1.0 / of(own_volume), of(drag_rate));
+                vol[k] = kernel::layer_volume(&p, n);
+                let own = pore.get(j as usize).map_or(0.0, |q| q.own_volume);
+                let beta_j = drag_rate.get(j as usize).copied().unwrap_or(0.0);
+                (inv_own[k], beta[k]) = (1.0 / own, beta_j);
                 resistivity[k] = super::drag::resistivity(&p, params);
+                porosity[k] = n;
+                let m = &params.materials[p.material() as usize];
+                solid[k] = if p.phase() == SOIL {
+                    m.solid * p.rho / m.rho0
+                } else {
+                    0.0
+                };
             }
         }
     }
@@ -230,6 +250,8 @@ impl CellView {
                 &mut self.inv_own,
                 &mut self.beta,
                 &mut self.resistivity,
+                &mut self.porosity,
+                &mut self.solid,
             ] {
                 v.resize(len, 0.0);
             }
@@ -255,6 +277,8 @@ impl CellView {
                 &mut self.inv_own[..n],
                 &mut self.beta[..n],
                 &mut self.resistivity[..n],
+                &mut self.porosity[..n],
+                &mut self.solid[..n],
             ],
             tag: &mut self.tag[..n],
         };
@@ -363,9 +387,10 @@ pub fn by_cell<T: Send + Copy>(
 pub struct Inputs<'a> {
     pub params: &'a Params,
     pub particles: &'a [Particle],
-    /// Drag rates and own-layer sums: one per particle in scenes with drag, else none.
+    /// Drag rates: one per particle in scenes with drag, else none.
     pub drag_rate: &'a [f32],
-    pub own_volume: &'a [f32],
+    /// The pore records with the own-layer sums (one in a scene without drag).
+    pub pore: &'a [Pore],
     pub view: &'a CellView,
     pub cell_count: &'a [u32],
     pub cell_start: &'a [u32],
@@ -406,14 +431,14 @@ pub fn lane_results<L: LaneLoop>(s: &mut State, fields: Fields, lane: L) -> Vec<
         particles: &b.particles,
         rates: &b.rates,
         drag_rate: &b.drag_rate,
-        own_volume: &b.own_volume,
+        pore: &b.pore,
     };
     view.gather(src, &b.sorted, fields);
     let input = Inputs {
         params: &b.params,
         particles: &b.particles,
         drag_rate: &b.drag_rate,
-        own_volume: &b.own_volume,
+        pore: &b.pore,
         view,
         cell_count: &b.cell_count,
         cell_start: &b.cell_start,

@@ -7,9 +7,11 @@ use super::lanes::{
 };
 use super::{State, simd};
 use crate::kernel::{
-    Support, dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w, volume_weight,
+    Support, dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w, layer_volume, porosity,
 };
-use crate::state::{AIR, Params, Particle, SOIL, Soil, WATER, is_moving, is_wall, phase_of};
+use crate::state::{
+    AIR, Params, Particle, Pore, SOIL, Soil, WATER, is_fluid, is_moving, is_wall, phase_of,
+};
 
 /// Exponent n of the artificial stress's f^n, f = W(r) / W(dx) (Bui et al. 2008).
 pub const ART_EXPONENT: f32 = 2.55;
@@ -112,39 +114,103 @@ fn body_force(params: &Params, pi: &Particle) -> [f32; 2] {
     ]
 }
 
-/// A saturated soil's buoyancy, -(rho_w / rho_s) g times its water cover (every material of
-/// water and of soil), at most 1 (the WGSL `soil_buoyancy`).
+/// Below this det L / tr(L)^2 the moment matrix of `pore_pressure_force` is taken as singular.
+const MOMENT_DET_MIN: f32 = 0.01;
+
+/// A saturated soil's share of the pore fluid's pressure gradient per unit mass, -grad p / rho_g
+/// (rho_g = rho0 / solid): its buoyancy times the water's cover and the gradient of the fluids'
+/// excess over hydrostatic, corrected to be exact for a linear field, times the square of the
+/// fluids' cover (the WGSL `pore_pressure_force`).
 #[inline(always)]
-fn soil_buoyancy(
+fn pore_pressure_force(
     params: &Params,
     pi: &Particle,
     particles: &[Particle],
+    pore: &[Pore],
     cell_count: &[u32],
     cell_start: &[u32],
     sorted: &[u32],
 ) -> [f32; 2] {
     let sup = Support::of(params);
-    let (mut water, mut own) = (0.0f32, 0.0f32);
+    let (mut fluid, mut water, mut own, mut sum_pw) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let (mut sum_rw, mut sum_g, mut sum_pg) = ([0.0f32; 2], [0.0f32; 2], [0.0f32; 2]);
+    // sum V grad W (x_j - x_i)^T: xx, xy, yx, yy.
+    let mut moments = [0.0f32; 4];
     for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
         let pj = &particles[j];
+        if pj.phase() != SOIL && !is_fluid(pj.phase()) {
+            return;
+        }
+        let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+        let r2 = dot(r, r);
+        if r2 >= sup.support2 {
+            return;
+        }
+        let rr = r2.sqrt();
+        let vol = layer_volume(pj, porosity(pore, j, params));
+        let vw = vol * kernel_w(rr, sup.h, params.kernel_norm, params.kernel);
+        if pj.phase() == SOIL {
+            own += vw;
+            return;
+        }
+        fluid += vw;
         if pj.phase() == WATER {
-            water += volume_weight(pi.pos, pj, &sup, params);
-        } else if pj.phase() == SOIL {
-            own += volume_weight(pi.pos, pj, &sup, params);
+            water += vw;
+        }
+        let p_e = pj.p + pj.rho * dot(params.gravity, r);
+        sum_pw += vw * p_e;
+        sum_rw = [sum_rw[0] - vw * r[0], sum_rw[1] - vw * r[1]];
+        if r2 > 0.0 {
+            let s = vol * kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
+            let g = [s * r[0], s * r[1]];
+            sum_g = [sum_g[0] + g[0], sum_g[1] + g[1]];
+            sum_pg = [sum_pg[0] + p_e * g[0], sum_pg[1] + p_e * g[1]];
+            let m = [g[0] * r[0], g[0] * r[1], g[1] * r[0], g[1] * r[1]];
+            for k in 0..4 {
+                moments[k] -= m[k];
+            }
         }
     });
-    let b = params.materials[pi.material() as usize].buoyancy * (water / own).min(1.0);
-    [-b * params.gravity[0], -b * params.gravity[1]]
+    if fluid == 0.0 {
+        return [0.0; 2];
+    }
+    let pm = sum_pw / fluid;
+    let xm = [sum_rw[0] / fluid, sum_rw[1] / fluid];
+    let l = [
+        moments[0] - sum_g[0] * xm[0],
+        moments[1] - sum_g[0] * xm[1],
+        moments[2] - sum_g[1] * xm[0],
+        moments[3] - sum_g[1] * xm[1],
+    ];
+    let rhs = [sum_pg[0] - pm * sum_g[0], sum_pg[1] - pm * sum_g[1]];
+    let det = l[0] * l[3] - l[1] * l[2];
+    let tr = l[0] + l[3];
+    let grad = if det > MOMENT_DET_MIN * tr * tr {
+        [
+            (l[3] * rhs[0] - l[1] * rhs[1]) / det,
+            (l[0] * rhs[1] - l[2] * rhs[0]) / det,
+        ]
+    } else {
+        rhs
+    };
+    let mat = &params.materials[pi.material() as usize];
+    let b = mat.buoyancy * (water / own).min(1.0);
+    let c = (fluid / own).min(1.0);
+    let f = c * c * mat.solid / mat.rho0;
+    [
+        -b * params.gravity[0] - f * grad[0],
+        -b * params.gravity[1] - f * grad[1],
+    ]
 }
 
 /// Acceleration of every soil particle: the tensor sum of `soil_acceleration`, gravity, and a
-/// saturated soil's buoyancy.
+/// saturated soil's share of the pore pressure's gradient.
 pub fn soil_momentum(s: &mut State) {
     let b = &mut s.buf;
     if b.control.done() {
         return;
     }
-    let (params, particles, soil) = (&b.params, &b.particles, &b.soil);
+    let (params, particles, soil, pore) = (&b.params, &b.particles, &b.soil, &b.pore);
     let (cell_count, cell_start, sorted) = (&b.cell_count, &b.cell_start, &b.sorted);
     let span = b.dispatch.range();
     let accs = simd::par_map(
@@ -157,8 +223,10 @@ pub fn soil_momentum(s: &mut State) {
                     soil_acceleration(params, i, particles, soil, cell_count, cell_start, sorted);
                 let g = body_force(params, pi);
                 let mut acc = [acc[0] + g[0], acc[1] + g[1]];
-                if params.materials[pi.material() as usize].buoyancy > 0.0 {
-                    let b = soil_buoyancy(params, pi, particles, cell_count, cell_start, sorted);
+                if params.drag > 0.0 && params.materials[pi.material() as usize].solid > 0.0 {
+                    let b = pore_pressure_force(
+                        params, pi, particles, pore, cell_count, cell_start, sorted,
+                    );
                     acc = [acc[0] + b[0], acc[1] + b[1]];
                 }
                 acc
@@ -264,7 +332,9 @@ struct Owner {
     visc_coef: f32,
     lam_coef: f32,
     p_over_rho2: f32,
+    /// Its volume m / (n rho) and its fluid's mass per volume of fluid, m / n.
     vol: f32,
+    fluid_mass: f32,
     /// The other fluid's phase, and the pair's harmonic-mean viscosity with it.
     other: u32,
     mu_other: f32,
@@ -330,7 +400,7 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
         acc_y[l] += lam * vc[1];
         if CROSS {
             // The other fluid (Hu & Adams 2006), as the WGSL loop writes it.
-            let vv = (o.vol * o.vol + c.vol[l] * c.vol[l]) / pi.mass;
+            let vv = (o.vol * o.vol + c.vol[l] * c.vol[l]) / o.fluid_mass;
             let p_ij = (met.rho[l] * pi.p + pi.rho * c.p[l]) / (pi.rho + met.rho[l])
                 + o.repulsion * (pi.p.abs() + c.p[l].abs());
             let f = if pair & other { vv * p_ij } else { 0.0 };
@@ -359,6 +429,7 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
     let Inputs {
         params,
         particles,
+        pore,
         view,
         cell_count,
         cell_start,
@@ -368,6 +439,7 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
     let mut owners = [Owner::default(); N];
     for q in 0..N {
         let pi = particles[ids[q]];
+        let n_i = porosity(pore, ids[q], params);
         let mat = params.materials[pi.material() as usize];
         let other = WATER + AIR - pi.phase();
         let mu_j = mat.other_viscosity;
@@ -379,7 +451,8 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
             visc_coef: 2.0 * (-mat.alpha * mat.c0 * sup.h),
             lam_coef: 2.0 * mat.viscosity / pi.rho,
             p_over_rho2: pi.p / (pi.rho * pi.rho),
-            vol: pi.mass / pi.rho,
+            vol: layer_volume(&pi, n_i),
+            fluid_mass: pi.mass / n_i,
             other,
             mu_other: if mu_sum > 0.0 {
                 2.0 * mat.viscosity * mu_j / mu_sum

@@ -4,7 +4,7 @@
 //! `carry` with the density's first-order correction.
 
 use super::{State, simd};
-use crate::kernel::{Support, dot, for_neighbours, kernel_grad, kernel_w};
+use crate::kernel::{Support, dot, for_neighbours, kernel_grad, kernel_w, layer_volume, porosity};
 use crate::state::{is_fluid, is_wall};
 
 /// Lind et al.'s anti-clumping weight (the WGSL `CLUMP_R`).
@@ -23,7 +23,7 @@ pub fn shift(s: &mut State) {
     if dt == 0.0 {
         return;
     }
-    let (params, src) = (&b.params, &b.particles);
+    let (params, src, pore) = (&b.params, &b.particles, &b.pore);
     let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
     let sup = Support::of(params);
     let span = b.dispatch.range();
@@ -62,14 +62,14 @@ pub fn shift(s: &mut State) {
                 grad_c = [grad_c[0] + c * gw[0], grad_c[1] + c * gw[1]];
                 div_r -= g * r2;
                 if pj.phase() == pi.phase() {
-                    let d = pj.mass / pj.rho * (pj.rho - pi.rho);
+                    let d = layer_volume(&pj, porosity(pore, j, params)) * (pj.rho - pi.rho);
                     grad_rho = [grad_rho[0] + d * gw[0], grad_rho[1] + d * gw[1]];
                 } else if !wall_j {
                     beside_other = true;
                 }
             });
             // Every lattice has the spacing dx, so each neighbour counts the rest volume dx^2.
-            let vol0 = pi.mass / mat.rho0;
+            let vol0 = pi.mass / (porosity(pore, i, params) * mat.rho0);
             if beside_other || vol0 * div_r < SURFACE_DIV {
                 return None;
             }

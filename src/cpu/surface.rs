@@ -2,7 +2,7 @@
 //! continuum surface force of the water-air interface (Adami et al. 2010).
 
 use super::{State, simd};
-use crate::kernel::{Support, dot, for_neighbours, kernel_grad};
+use crate::kernel::{Support, dot, for_neighbours, kernel_grad, layer_volume, porosity};
 use crate::state::{is_fluid, phase_of};
 
 /// A colour gradient below `NORMAL_MIN / h` gives no normal (the WGSL `NORMAL_MIN`).
@@ -22,7 +22,7 @@ pub fn colour_gradient(s: &mut State) {
     if b.control.done() {
         return;
     }
-    let (params, src) = (&b.params, &b.particles);
+    let (params, src, pore) = (&b.params, &b.particles, &b.pore);
     let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
     let sup = Support::of(params);
     let span = b.dispatch.range();
@@ -34,7 +34,7 @@ pub fn colour_gradient(s: &mut State) {
             if !is_fluid(pi.phase()) {
                 return None;
             }
-            let vol_i = pi.mass / pi.rho;
+            let vol_i = layer_volume(&pi, porosity(pore, i, params));
             let mut grad = [0.0f32; 2];
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
@@ -48,7 +48,7 @@ pub fn colour_gradient(s: &mut State) {
                 }
                 let rr = r2.sqrt();
                 let s = kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
-                let vol_j = pj.mass / pj.rho;
+                let vol_j = layer_volume(&pj, porosity(pore, j, params));
                 let f = (vol_i * vol_i + vol_j * vol_j) * s;
                 grad = [grad[0] + f * r[0], grad[1] + f * r[1]];
             });
@@ -70,7 +70,7 @@ pub fn surface_tension(s: &mut State) {
     if b.control.done() {
         return;
     }
-    let (params, src, colour) = (&b.params, &b.particles, &b.colour_grad);
+    let (params, src, colour, pore) = (&b.params, &b.particles, &b.colour_grad, &b.pore);
     let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
     let sup = Support::of(params);
     let min_len = NORMAL_MIN * sup.inv_h;
@@ -112,7 +112,7 @@ pub fn surface_tension(s: &mut State) {
                 }
                 let rr = r2.sqrt();
                 let s = kernel_grad(rr, 1.0 / rr, sup.inv_h, sup.norm_h, params.kernel);
-                let w = pj.mass / pj.rho * s;
+                let w = layer_volume(&pj, porosity(pore, j, params)) * s;
                 let dn = [nj[0] - ni[0], nj[1] - ni[1]];
                 let mr = [r[0] * r[0], r[0] * r[1], r[1] * r[1]];
                 let gr = [r[0] * dn[0], r[0] * dn[1], r[1] * dn[0], r[1] * dn[1]];

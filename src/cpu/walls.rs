@@ -2,7 +2,9 @@
 //! wall stress and velocity from the soil.
 
 use super::{State, simd};
-use crate::kernel::{Support, eos_density, for_neighbours, kernel_w, volume_weight};
+use crate::kernel::{
+    Support, eos_density, for_neighbours, kernel_w, layer_volume, porosity, volume_weight,
+};
 use crate::state::{SOIL, WALL_NO_SLIP, WATER, is_fluid};
 
 /// Extrapolates pressure (Adami et al. 2012), density and the laminar term's velocity (mirrored
@@ -113,7 +115,7 @@ pub fn wall_stress(s: &mut State) {
     if b.control.done() {
         return;
     }
-    let (params, particles, read) = (&b.params, &b.particles, &b.soil);
+    let (params, particles, read, pore) = (&b.params, &b.particles, &b.soil, &b.pore);
     let (cell_start, cell_count, sorted) = (&b.cell_start, &b.cell_count, &b.sorted);
     let Support { h, support2, .. } = Support::of(params);
     let walls = b.dispatch.range();
@@ -133,7 +135,7 @@ pub fn wall_stress(s: &mut State) {
             for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
                 let pj = particles[j];
                 if pj.phase() == WATER {
-                    water += volume_weight(pi.pos, &pj, &sup, params);
+                    water += volume_weight(pi.pos, &pj, porosity(pore, j, params), &sup, params);
                     return;
                 }
                 if pj.phase() != SOIL {
@@ -156,7 +158,7 @@ pub fn wall_stress(s: &mut State) {
                     sum_rho_b_r[k] += pj.rho * buoyancy * w * r[k];
                     sum_vw[k] += pj.vel[k] * w;
                 }
-                own += pj.mass / pj.rho * w;
+                own += layer_volume(&pj, porosity(pore, j, params)) * w;
             });
             let mut stress = [0.0f32; 4];
             let mut v = [0.0f32; 2];

@@ -2,5 +2,6 @@
 //! the soil model's pointwise pieces, elastic energies, the scan's level sizes.
 
 pub mod energy;
+pub mod pore;
 pub mod scan;
 pub mod soil;
