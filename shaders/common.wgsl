@@ -12,9 +12,16 @@ const REMOVED: u32 = 5u;
 // Phases of moving particles: a phase below this moves.
 const PHASES: u32 = 3u;
 const MAX_MATERIALS: u32 = 16u;
-// A tag holds the phase in its low PHASE_BITS bits and the material id above them.
+// A tag holds the phase in its low PHASE_BITS bits, the material id in the next 8 and a thin
+// wall's face particle its face in the 4 from FACE_SHIFT (1 + 2 w + side) and IN_WALL where it
+// stands in the wall's own half (state::face_tag).
 const PHASE_BITS: u32 = 8u;
 const PHASE_MASK: u32 = 255u;
+const MATERIAL_MASK: u32 = 255u;
+const FACE_SHIFT: u32 = 16u;
+const FACE_MASK: u32 = 15u;
+const IN_WALL: u32 = 1048576u;
+const MAX_THIN_WALLS: u32 = 4u;
 // Bits of Params::open_sides.
 const OPEN_LEFT: u32 = 1u;
 const OPEN_RIGHT: u32 = 2u;
@@ -134,6 +141,8 @@ struct Params {
     interface_repulsion: f32,
     drag: f32,
     wall_material: u32,
+    n_thin_walls: u32,
+    thin_walls: array<vec4<f32>, MAX_THIN_WALLS>,
 }
 
 struct Health {
@@ -170,7 +179,7 @@ fn phase_of(tag: u32) -> u32 {
 }
 
 fn material_of(tag: u32) -> u32 {
-    return tag >> PHASE_BITS;
+    return (tag >> PHASE_BITS) & MATERIAL_MASK;
 }
 
 // The constants of a particle's material.

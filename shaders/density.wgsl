@@ -57,6 +57,9 @@ fn continuity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
                 continue;
             }
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             let phase_j = phase_of(pj.tag);
             let wall_j = is_wall(phase_j);
             // Its own material: the same tag.
@@ -133,6 +136,9 @@ fn normalize_density(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num
             // The paper's "limited summation for a material focused": its own material only.
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             if (pj.tag != pi.tag) {
                 continue;
             }

@@ -101,6 +101,9 @@ fn own_volume_sum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             if (phase_of(pj.tag) == phase_i) {
                 own += volume_weight(pi.pos, j, pj, sup);
             }
@@ -133,6 +136,9 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             if (in_mask(other, pj.tag)) {
                 let res = res_i * resistivity(pj) * pair_porosity(n_i, j);
                 sum += volume_weight(pi.pos, j, pj, sup) * pair_scale(i, j) * res;
@@ -164,6 +170,9 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             if (!in_mask(other, pj.tag)) {
                 continue;
             }
@@ -215,6 +224,9 @@ fn pore_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             if (phase_of(pj.tag) == SOIL) {
                 let w = volume_weight(pi.pos, j, pj, sup);
                 let m = material(pj.tag);

@@ -55,6 +55,9 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let pj = particles[sorted[k]];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             let r = pi.pos - pj.pos;
             let r2 = dot(r, r);
             let phase_j = phase_of(pj.tag);

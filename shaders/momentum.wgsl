@@ -50,6 +50,9 @@ fn soil_acceleration(i: u32, pi: Particle) -> vec2<f32> {
                 continue;
             }
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             let phase_j = phase_of(pj.tag);
             let wall_j = is_wall(phase_j);
             if (!wall_j && phase_j != SOIL) {
@@ -147,6 +150,9 @@ fn pore_pressure_force(pi: Particle) -> vec2<f32> {
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             let phase_j = phase_of(pj.tag);
             if (phase_j != SOIL && !is_fluid(phase_j)) {
                 continue;
@@ -243,6 +249,9 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
                 continue;
             }
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             let phase_j = phase_of(pj.tag);
             let wall_j = is_wall(phase_j);
             if (!wall_j && !is_fluid(phase_j)) {

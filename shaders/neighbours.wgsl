@@ -62,3 +62,57 @@ fn volume_weight(pi_pos: vec2<f32>, j: u32, pj: Particle, sup: Support) -> f32 {
     }
     return layer_volume(j, pj) * kernel_w(sqrt(r2), sup.h, params.kernel_norm, params.kernel);
 }
+
+// Whether particles i and j interact across the thin walls: not where the segment between them
+// crosses a wall's centre line; a wall's face particle only for the particles on its face's
+// side, where the wall hides its site from them (or always, in the wall's own half: IN_WALL).
+// Twin: `kernel::sees`.
+fn sees(pos_i: vec2<f32>, tag_i: u32, pos_j: vec2<f32>, tag_j: u32) -> bool {
+    for (var w = 0u; w < params.n_thin_walls; w++) {
+        let seg = params.thin_walls[w];
+        let a = seg.xy;
+        let d = seg.zw - seg.xy;
+        let ei = d.x * (pos_i.y - a.y) - d.y * (pos_i.x - a.x);
+        let ej = d.x * (pos_j.y - a.y) - d.y * (pos_j.x - a.x);
+        var hidden = false;
+        if (ei * ej < 0.0) {
+            let t = ei / (ei - ej);
+            let x = vec2<f32>(pos_i.x + t * (pos_j.x - pos_i.x), pos_i.y + t * (pos_j.y - pos_i.y));
+            let s = dot(x - a, d);
+            hidden = s >= 0.0 && s <= dot(d, d);
+        }
+        let fi = face_of(tag_i, w);
+        let fj = face_of(tag_j, w);
+        if (fi == 0.0 && fj == 0.0) {
+            if (hidden) {
+                return false;
+            }
+            continue;
+        }
+        if (fi != 0.0 && fj != 0.0) {
+            if (fi != fj) {
+                return false;
+            }
+            continue;
+        }
+        // One face particle: the other on its side, and its site hidden from there (or in the
+        // wall's own half).
+        let f = fi + fj;
+        let e_other = select(ei, ej, fi != 0.0);
+        let tag_face = select(tag_j, tag_i, fi != 0.0);
+        if (f * e_other <= 0.0 || (!hidden && (tag_face & IN_WALL) == 0u)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+// The face of thin wall w a tag's particle stands on: 1 its left face, -1 its right one, 0
+// none. Twin: `kernel::face_of`.
+fn face_of(tag: u32, w: u32) -> f32 {
+    let code = (tag >> FACE_SHIFT) & FACE_MASK;
+    if (code == 0u || (code - 1u) / 2u != w) {
+        return 0.0;
+    }
+    return select(-1.0, 1.0, (code - 1u) % 2u == 0u);
+}

@@ -57,6 +57,9 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             let phase_j = phase_of(pj.tag);
             let wall_j = is_wall(phase_j);
             if (j == i || !(wall_j || is_fluid(phase_j))) {

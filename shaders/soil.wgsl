@@ -152,6 +152,9 @@ fn soil_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
                 continue;
             }
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             var vj = pj.vel;
             let phase_j = phase_of(pj.tag);
             if (is_wall(phase_j)) {

@@ -53,6 +53,9 @@ fn colour_gradient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             if (!other_fluid(pi.tag, pj.tag)) {
                 continue;
             }
@@ -99,6 +102,9 @@ fn surface_tension(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             let phase_j = phase_of(pj.tag);
             if (j == i || !is_fluid(phase_j)) {
                 continue;

@@ -38,6 +38,9 @@ fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             if (!is_fluid(phase_of(pj.tag))) {
                 continue;
             }
@@ -128,6 +131,9 @@ fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
+            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+                continue;
+            }
             let phase_j = phase_of(pj.tag);
             if (phase_j == WATER) {
                 water += volume_weight(pi.pos, j, pj, sup);

@@ -4,7 +4,9 @@
 //! Same f32 arithmetic in the same order as the WGSL functions, so both backends agree to
 //! rounding.
 
-use crate::state::{KERNEL_WENDLAND_C2, MaterialParams, Params, Particle, Pore};
+use crate::state::{
+    FACE_MASK, FACE_SHIFT, IN_WALL, KERNEL_WENDLAND_C2, MaterialParams, Params, Particle, Pore,
+};
 
 /// Smoothing kernel W(r, h) in 2D, support 2h: the cubic B-spline of the paper's Eq. (3)
 /// (`KERNEL_CUBIC_SPLINE`) or Wendland's C2 (`KERNEL_WENDLAND_C2`), which has no pairing
@@ -219,6 +221,77 @@ pub fn volume_weight(
     layer_volume(pj, n_j) * kernel_w(r2.sqrt(), sup.h, params.kernel_norm, params.kernel)
 }
 
+/// Whether particles i and j (positions and tags) interact across the scene's thin walls
+/// (`walls`, from [`thin_walls`]): not when the segment between them crosses a wall's centre
+/// line. A face particle of a wall stands in, on its face's side, for what the wall hides
+/// there: the particles on that side see it where the wall hides its site from them (or
+/// always, where it stands in the wall's own half: `state::IN_WALL`), and no other particle
+/// sees it. So every site behind a face is seen from in front of it once: as what stands
+/// there, or as the face. Symmetric in i and j. Twin of `neighbours.wgsl: sees`.
+#[inline(always)]
+pub fn sees(walls: &[[f32; 4]], pos_i: [f32; 2], tag_i: u32, pos_j: [f32; 2], tag_j: u32) -> bool {
+    for (w, seg) in walls.iter().enumerate() {
+        let a = [seg[0], seg[1]];
+        let d = [seg[2] - seg[0], seg[3] - seg[1]];
+        let ei = d[0] * (pos_i[1] - a[1]) - d[1] * (pos_i[0] - a[0]);
+        let ej = d[0] * (pos_j[1] - a[1]) - d[1] * (pos_j[0] - a[0]);
+        let mut hidden = false;
+        if ei * ej < 0.0 {
+            let t = ei / (ei - ej);
+            let x = [
+                pos_i[0] + t * (pos_j[0] - pos_i[0]),
+                pos_i[1] + t * (pos_j[1] - pos_i[1]),
+            ];
+            let s = dot([x[0] - a[0], x[1] - a[1]], d);
+            hidden = s >= 0.0 && s <= dot(d, d);
+        }
+        let (fi, fj) = (face_of(tag_i, w as u32), face_of(tag_j, w as u32));
+        if fi == 0.0 && fj == 0.0 {
+            if hidden {
+                return false;
+            }
+            continue;
+        }
+        if fi != 0.0 && fj != 0.0 {
+            if fi != fj {
+                return false;
+            }
+            continue;
+        }
+        // One face particle: the other on its side, and its site hidden from there (or in the
+        // wall's own half).
+        let (f, e_other, tag_face) = if fi != 0.0 {
+            (fi, ej, tag_i)
+        } else {
+            (fj, ei, tag_j)
+        };
+        if f * e_other <= 0.0 || (!hidden && tag_face & IN_WALL == 0) {
+            return false;
+        }
+    }
+    true
+}
+
+/// The face of thin wall `w` a tag's particle stands on: 1 its left face, -1 its right one, 0
+/// none (`state::face_tag`).
+#[inline(always)]
+fn face_of(tag: u32, w: u32) -> f32 {
+    let code = (tag >> FACE_SHIFT) & FACE_MASK;
+    if code == 0 || (code - 1) / 2 != w {
+        0.0
+    } else if (code - 1).is_multiple_of(2) {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+/// The scene's thin walls, as [`sees`] takes them.
+#[inline(always)]
+pub fn thin_walls(params: &Params) -> &[[f32; 4]] {
+    &params.thin_walls[..params.n_thin_walls as usize]
+}
+
 /// Cells are 2h / `CELL_REACH` wide, so the kernel support spans `CELL_REACH` cells each way.
 pub const CELL_REACH: u32 = 2;
 
@@ -247,6 +320,27 @@ pub fn for_neighbours(
             }
         },
     );
+}
+
+/// [`for_neighbours`] of particle `pi` among `particles`, less those it does not see across
+/// the scene's thin walls ([`sees`]): the loop every gather twin runs.
+#[inline(always)]
+pub fn for_neighbours_of(
+    pi: &Particle,
+    particles: &[Particle],
+    params: &Params,
+    cell_start: &[u32],
+    cell_count: &[u32],
+    sorted: &[u32],
+    mut f: impl FnMut(usize),
+) {
+    let walls = thin_walls(params);
+    for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+        let pj = &particles[j];
+        if sees(walls, pi.pos, pi.tag, pj.pos, pj.tag) {
+            f(j)
+        }
+    });
 }
 
 /// The rows of the cell block around the cell with coordinates `c`, bottom to top: `f(start,

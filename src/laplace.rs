@@ -46,7 +46,8 @@ pub struct Seepage {
 impl Seepage {
     /// Solves for homogeneous ground on cells of size `cell` (at least 8 across the pile's
     /// embedment; the box and the pile's edges need not fall on cell edges: a cell whose centre
-    /// is in the pile is pile).
+    /// is in the pile is pile, and a pile thinner than a cell that stands between two cells'
+    /// centres cuts their face).
     pub fn solve(geometry: SheetPileBox, cell: f64) -> Seepage {
         Self::solve_with(geometry, cell, |_, _| 1.0)
     }
@@ -83,7 +84,12 @@ impl Seepage {
             let (x, _) = centre(i, ny - 1);
             Some(if x < geometry.pile[0] { 1.0 } else { 0.0 })
         };
-        let neighbours = |c: usize| {
+        // A pile thinner than a cell may stand between two cells' centres: their face is cut.
+        let cut = |c: usize, m: usize| {
+            let (a, b) = (centre(c % nx, c / nx), centre(m % nx, m / nx));
+            a.1 > geometry.tip && geometry.pile[0] < a.0.max(b.0) && geometry.pile[1] > a.0.min(b.0)
+        };
+        let neighbours = move |c: usize| {
             let (i, j) = (c % nx, c / nx);
             let mut n = [usize::MAX; 4];
             if i > 0 {
@@ -98,7 +104,8 @@ impl Seepage {
             if j + 1 < ny {
                 n[3] = c + nx;
             }
-            n.into_iter().filter(move |&m| m != usize::MAX && !solid[m])
+            n.into_iter()
+                .filter(move |&m| m != usize::MAX && !solid[m] && !cut(c, m))
         };
         // A phi = b with A = -div (k grad), symmetric positive definite.
         let apply = |phi: &[f64], out: &mut [f64]| {
@@ -161,10 +168,14 @@ impl Seepage {
             (j, fy - j as f64)
         };
         let at = |i: usize, j: usize| {
+            // A corner across a pile thinner than a cell is left out, as one in the pile is.
+            let (xc, yc) = ((i as f64 + 0.5) * self.cell, (j as f64 + 0.5) * self.cell);
+            if yc > g.tip && g.pile[0] < x.max(xc) && g.pile[1] > x.min(xc) {
+                return f64::NAN;
+            }
             if j < self.ny {
                 return self.phi[j * self.nx + i];
             }
-            let xc = (i as f64 + 0.5) * self.cell;
             match xc {
                 xc if xc < g.pile[0] => 1.0,
                 xc if xc > g.pile[1] => 0.0,

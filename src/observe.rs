@@ -11,8 +11,8 @@ use std::collections::HashMap;
 
 use crate::case::{Observer, Quantity, Scene};
 use crate::contour;
-use crate::kernel::{kernel_norm, kernel_w, layer_volume};
-use crate::params::params_for;
+use crate::kernel::{kernel_norm, kernel_w, layer_volume, sees};
+use crate::params::{params_for, thin_wall_lines};
 use crate::physics::energy::soil_energy;
 use crate::records::RecordSet;
 use crate::snapshot::Snapshot;
@@ -307,6 +307,7 @@ fn position(p: &Particle) -> [f64; 2] {
 /// the water, or water inside a bubble).
 pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
     let reach = 1.5 * scene.dx as f32;
+    let walls = thin_wall_lines(scene);
     let fluid: Vec<&Particle> = (particles.iter()).filter(|p| is_fluid(p.phase())).collect();
     let bins = Bins::new(fluid.iter().map(|p| position(p)), reach as f64);
     let caught = |k: usize| {
@@ -316,7 +317,7 @@ pub fn caught_particles(scene: &Scene, particles: &[Particle]) -> usize {
             let pj = fluid[m];
             let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
             let r2 = r[0] * r[0] + r[1] * r[1];
-            if m != k && r2 < reach * reach {
+            if m != k && r2 < reach * reach && sees(&walls, pi.pos, pi.tag, pj.pos, pj.tag) {
                 any += 1;
                 own += (pj.phase() == pi.phase()) as usize;
             }
@@ -552,6 +553,7 @@ pub fn gas_in_soil(
     let h = scene.h as f32;
     let kind = scene.kernel.id();
     let norm = kernel_norm(h, kind);
+    let walls = thin_wall_lines(scene);
     // The saturated soil particles with their porosities, binned by the support 2h.
     let grains: Vec<(&Particle, f64)> = (particles.iter())
         .filter(|p| soil.holds(p))
@@ -569,7 +571,7 @@ pub fn gas_in_soil(
         for (p, n) in bins.around(position(a)).map(|k| grains[k]) {
             let d = [p.pos[0] - a.pos[0], p.pos[1] - a.pos[1]];
             let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
-            if r < 2.0 * h {
+            if r < 2.0 * h && sees(&walls, a.pos, a.tag, p.pos, p.tag) {
                 let w = (kernel_w(r, h, norm, kind) * p.mass / p.rho) as f64;
                 cover += w;
                 n_sum += w * n;
@@ -595,13 +597,16 @@ fn interpolate(
     let h = scene.h as f32;
     let kind = scene.kernel.id();
     let norm = kernel_norm(h, kind);
+    let walls = thin_wall_lines(scene);
+    let at = point.map(|v| v as f32);
     let mut sum = 0.0f64;
     let mut weight = 0.0f64;
     let chosen = |(_, p): &(usize, &Particle)| of.holds(p);
     for (i, p) in particles.iter().enumerate().filter(chosen) {
-        let d = [p.pos[0] - point[0] as f32, p.pos[1] - point[1] as f32];
+        let d = [p.pos[0] - at[0], p.pos[1] - at[1]];
         let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
-        if r >= 2.0 * h {
+        // What the thin walls hide from the point (which stands on no face).
+        if r >= 2.0 * h || !sees(&walls, at, 0, p.pos, p.tag) {
             continue;
         }
         let w = (kernel_w(r, h, norm, kind) * p.mass / p.rho) as f64;

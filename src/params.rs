@@ -3,7 +3,9 @@
 use crate::buffers::Sizes;
 use crate::case::{ConductivityLaw, Scene};
 use crate::kernel::{CELL_REACH, kernel_norm, kernel_w, lattice_sum};
-use crate::state::{AIR, Head, MAX_MATERIALS, MaterialParams, Params, WATER, WORKGROUP};
+use crate::state::{
+    AIR, Head, MAX_MATERIALS, MAX_THIN_WALLS, MaterialParams, Params, WATER, WORKGROUP,
+};
 
 /// Grid cells and parameters for a scene: cells of 2h / `CELL_REACH` over the domain.
 pub fn params_for(scene: &Scene) -> Params {
@@ -116,8 +118,31 @@ pub fn params_for(scene: &Scene) -> Params {
         interface_repulsion: scene.interface_repulsion as f32,
         drag: drag.map_or(0.0, |d| d.coefficient as f32),
         wall_material: scene.wall_material(),
-        _pad: 0,
+        n_thin_walls: scene.thin_walls().len() as u32,
+        thin_walls: thin_walls(scene),
     }
+}
+
+/// The centre lines of the scene's thin walls (a.x, a.y, b.x, b.y), each end moved out by
+/// dx / 1000 along it (a tie breaker: see `Params::thin_walls`), as `kernel::sees` takes them.
+pub fn thin_wall_lines(scene: &Scene) -> Vec<[f32; 4]> {
+    (scene.thin_walls().iter())
+        .map(|wall| {
+            let (a, b) = (wall.from, wall.to);
+            let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            let e = 1e-3 * scene.dx / len;
+            let d = [(b[0] - a[0]) * e, (b[1] - a[1]) * e];
+            [a[0] - d[0], a[1] - d[1], b[0] + d[0], b[1] + d[1]].map(|v| v as f32)
+        })
+        .collect()
+}
+
+fn thin_walls(scene: &Scene) -> [[f32; 4]; MAX_THIN_WALLS] {
+    let mut out = [[0.0f32; 4]; MAX_THIN_WALLS];
+    for (slot, line) in out.iter_mut().zip(thin_wall_lines(scene)) {
+        *slot = line;
+    }
+    out
 }
 
 /// The scene's head zones as the `hold_heads` pass reads them, with their levels at `t` and

@@ -44,10 +44,24 @@ pub const KERNEL_WENDLAND_C2: u32 = 1;
 pub const REMOVED: u32 = 5;
 
 /// A particle's tag holds its phase in the low `PHASE_BITS` bits and its material id (an index
-/// into the material table) above them; walls and removed particles keep the phase only.
+/// into the material table) in the next 8; walls and removed particles keep the phase only,
+/// except a thin wall's face particles, which hold their face above `FACE_SHIFT` ([`face_tag`]).
 pub const PHASE_BITS: u32 = 8;
 /// The phase bits of a tag.
 pub const PHASE_MASK: u32 = (1 << PHASE_BITS) - 1;
+/// The material bits of a tag, shifted down.
+pub const MATERIAL_MASK: u32 = 255;
+/// A thin wall's face particle holds 1 + 2 w + side in the 4 bits from this one: w the wall
+/// (`Params::thin_walls`), side 0 for its left face (the side where (b - a) x (p - a) > 0),
+/// 1 for its right one; and `IN_WALL` where it stands in the wall's own half (seen from its
+/// side always), not past the centre line (seen only where the wall hides its site).
+pub const FACE_SHIFT: u32 = 16;
+/// The face bits of a tag, shifted down.
+pub const FACE_MASK: u32 = 15;
+/// A face particle in the wall's own half (see [`FACE_SHIFT`]).
+pub const IN_WALL: u32 = 1 << 20;
+/// Most thin walls a scene holds (`Params::thin_walls`).
+pub const MAX_THIN_WALLS: usize = 4;
 
 /// The phase of a tag.
 #[inline(always)]
@@ -58,7 +72,15 @@ pub fn phase_of(tag: u32) -> u32 {
 /// The material id of a tag (0 for walls).
 #[inline(always)]
 pub fn material_of(tag: u32) -> u32 {
-    tag >> PHASE_BITS
+    (tag >> PHASE_BITS) & MATERIAL_MASK
+}
+
+/// The tag of a wall particle of `phase` on the `side` face (0 left, 1 right) of thin wall `w`,
+/// in the wall's own half (`in_wall`) or past its centre line.
+#[inline(always)]
+pub fn face_tag(phase: u32, w: usize, side: u32, in_wall: bool) -> u32 {
+    let own = if in_wall { IN_WALL } else { 0 };
+    phase | ((1 + 2 * w as u32 + side) << FACE_SHIFT) | own
 }
 
 /// The tag of a particle of `phase` and material `material`.
@@ -270,7 +292,7 @@ impl Soil {
     }
 }
 
-/// Uniform parameters of a simulation, written once. 1648 bytes.
+/// Uniform parameters of a simulation, written once. 1712 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Params {
@@ -326,8 +348,12 @@ pub struct Params {
     /// first water, else the first fluid; a fluid of another equation of state meets a wall at
     /// its own density of the wall's pressure).
     pub wall_material: u32,
-    /// The WGSL struct's size rounds up to its 8-byte alignment.
-    pub _pad: u32,
+    /// Thin walls in `thin_walls`.
+    pub n_thin_walls: u32,
+    /// Thin walls: the ends a, b (a.x, a.y, b.x, b.y) of each one's centre line, m, moved out
+    /// along it by dx / 1000 so that a lattice pair's line through an end is decided alike on
+    /// every backend. No pair interacts across a centre line (`kernel::sees`).
+    pub thin_walls: [[f32; 4]; MAX_THIN_WALLS],
 }
 
 /// The range a pass runs over, `start..end` of the particles (or of the cells, for the cell

@@ -498,6 +498,12 @@ fn mixed_state(layered: bool) -> (sph3::Scene, CpuBackend) {
         v["walls"].as_array_mut().unwrap().push(serde_json::json!({
             "rectangle": { "min": [0.45, 0.0], "max": [0.47, 0.04] }, "slip": "no_slip"
         }));
+        if layered {
+            // A thin wall across the soil, its waters and the air, at a slant.
+            v["walls"].as_array_mut().unwrap().push(serde_json::json!({
+                "segment": { "from": [0.04, 0.005], "to": [0.12, 0.09], "thickness": 0.003 }
+            }));
+        }
         // A head zone over part of the right-hand water, its level rising.
         v["heads"] = serde_json::json!([{
             "name": "reservoir",
@@ -754,6 +760,10 @@ fn bubble_state() -> (sph3::Scene, CpuBackend) {
                 "hydrostatic": true, "level": 2.0
             }),
         );
+        // A thin no-slip wall beside the bubble, its upper end in the water.
+        v["walls"].as_array_mut().unwrap().push(serde_json::json!({
+            "segment": { "from": [0.2, 0.9], "to": [0.2, 1.4] }, "slip": "no_slip"
+        }));
     });
     let mut cpu = CpuBackend::new(&scene);
     let params = cpu.state.buf.params;
@@ -775,8 +785,10 @@ fn bubble_state() -> (sph3::Scene, CpuBackend) {
 }
 
 /// Every pass of the registry, run on both backends through one step (and a health check) of
-/// a mixed soil-water state, of the same as layered ground (two soils, two waters) and of a
-/// water-air state with surface tension (between them they run every pass), each from the state the passes before it left: each buffer its entry point
+/// a mixed soil-water state, of the same as layered ground (two soils, two waters, air in the
+/// pores and a slanted thin wall across them) and of a water-air state with surface tension
+/// and a thin wall (between them they run every pass), each from the state the passes before
+/// it left: each buffer its entry point
 /// writes (by naga's reflection) agrees with the twin's, words bit for bit or floats within
 /// 2e-4 of the buffer's scale. A pass added to the registry is compared here without a test of
 /// its own.

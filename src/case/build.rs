@@ -5,13 +5,13 @@
 //! contiguous range, and the soil's initial records.
 
 use super::checks::{Check, fail};
-use super::geometry::{Lattice, Region, Taken};
+use super::geometry::{FaceSite, Lattice, Region, Taken};
 use super::materials::id_of;
 use super::scene::Material;
-use super::schema::{CaseFile, InitialStress, MaterialKind};
+use super::schema::{CaseFile, InitialStress, MaterialKind, Rect};
 use crate::physics::soil::artificial_stress;
 use crate::records::RecordSet;
-use crate::state::{Particle, Soil};
+use crate::state::{Particle, Soil, face_tag};
 
 /// The particles of a scene and its per-phase record sets.
 pub(super) struct Built {
@@ -82,9 +82,11 @@ impl Filler<'_> {
 
 /// Fills the walls, then the bodies, on one lattice of spacing `dx` over `domain`, reporting
 /// the lattice sites tested to `progress`.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn particles(
     case: &CaseFile,
     dx: f64,
+    h: f64,
     wall_regions: &[(Region, u32)],
     body_regions: &[Region],
     materials: &[Material],
@@ -98,7 +100,7 @@ pub(super) fn particles(
         fluid: Taken::new(&lattice, &case.domain),
         progress,
     };
-    let mut particles = walls(wall_regions, dx, materials, &mut fill)?;
+    let mut particles = walls(wall_regions, dx, h, &case.domain, materials, &mut fill)?;
     let wall_count = particles.len();
     let soil = materials.iter().any(|m| m.soil.is_some());
     let mut stresses = bodies(
@@ -149,12 +151,15 @@ pub(super) fn particles(
     })
 }
 
-/// The wall particles of the wall shapes (with their phases). Walls take the fluid's density
-/// for their mass (their fluid pressure and density follow water's equation of state), else
-/// the first material's; soil treats them by volume.
+/// The wall particles of the wall shapes (with their phases), and the face particles of the
+/// thin walls, 2h deep. Walls take the fluid's density for their mass (their fluid pressure and
+/// density follow water's equation of state), else the first material's; soil treats them by
+/// volume.
 fn walls(
     walls: &[(Region, u32)],
     dx: f64,
+    h: f64,
+    domain: &Rect,
     materials: &[Material],
     fill: &mut Filler,
 ) -> Check<Vec<Particle>> {
@@ -164,18 +169,33 @@ fn walls(
         .or(materials.first())
         .map(|m| m.rho0)
         .unwrap_or(1000.0);
+    let wall = |pos: [f64; 2], tag: u32| Particle {
+        pos: [pos[0] as f32, pos[1] as f32],
+        vel: [0.0; 2],
+        rho: wall_rho as f32,
+        p: 0.0,
+        mass: (wall_rho * dx * dx) as f32,
+        tag,
+    };
     let mut particles = Vec::new();
+    let mut thin = 0;
     for (w, (region, phase)) in walls.iter().enumerate() {
+        if let Region::Thin(t) = region {
+            // Its faces' particles share sites with what stands behind them (no pair sees
+            // both), but in the wall's own half only where no wall stands before it; its
+            // thickness then holds no body.
+            let faces = t.faces(&fill.lattice, 2.0 * h, domain);
+            let free = |f: &FaceSite| fill.solid.is_free(f.site) && fill.fluid.is_free(f.site);
+            let kept: Vec<_> = faces.into_iter().filter(|f| f.far || free(f)).collect();
+            fill.visit(region, Layers::Both, 1.0, |_| {});
+            let tag = |f: &FaceSite| face_tag(*phase, thin, f.side, !f.far);
+            particles.extend(kept.iter().map(|f| wall(f.pos, tag(f))));
+            thin += 1;
+            continue;
+        }
         let before = particles.len();
         fill.visit(region, Layers::Both, 1.0, |pos| {
-            particles.push(Particle {
-                pos: [pos[0] as f32, pos[1] as f32],
-                vel: [0.0; 2],
-                rho: wall_rho as f32,
-                p: 0.0,
-                mass: (wall_rho * dx * dx) as f32,
-                tag: *phase,
-            })
+            particles.push(wall(pos, *phase))
         });
         if particles.len() == before {
             return fail(

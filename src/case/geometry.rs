@@ -18,6 +18,98 @@ pub enum Region {
         thickness: f64,
         open_top: bool,
     },
+    /// A thin wall: the sites strictly within half its thickness of its centre line (its
+    /// particles stand beside it, [`ThinWall::faces`]).
+    Thin(ThinWall),
+}
+
+/// A thin impermeable wall (a sheet pile, a cut-off wall, a gate): a straight centre line from
+/// `from` to `to` and a `thickness` that need not be a multiple of the spacing. No pair of
+/// particles interacts across its centre line; each face is a band of wall particles on the
+/// lattice, 2h deep behind it, that only the particles on that face's side see
+/// (`kernel::sees`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThinWall {
+    pub from: [f64; 2],
+    pub to: [f64; 2],
+    pub thickness: f64,
+}
+
+impl ThinWall {
+    /// Its length and unit direction.
+    fn axis(&self) -> (f64, [f64; 2]) {
+        let d = [self.to[0] - self.from[0], self.to[1] - self.from[1]];
+        let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        (len, [d[0] / len, d[1] / len])
+    }
+
+    /// The distance of `p` along the centre line from `from`, and across it (positive on the
+    /// left, where (to - from) x (p - from) > 0).
+    pub fn coordinates(&self, p: [f64; 2]) -> (f64, f64) {
+        let (_, u) = self.axis();
+        let r = [p[0] - self.from[0], p[1] - self.from[1]];
+        (r[0] * u[0] + r[1] * u[1], u[0] * r[1] - u[1] * r[0])
+    }
+
+    /// Whether a point `across` from the centre line lies in the wall's thickness: strictly
+    /// within half of it, to a billionth (a lattice site on a face stays in front of it, on
+    /// every machine alike).
+    fn holds(&self, across: f64) -> bool {
+        across.abs() < 0.5 * self.thickness * (1.0 - 1e-9)
+    }
+
+    /// The lattice sites of its faces' particles: behind each face (the face half the
+    /// thickness from the centre line), less than `depth` from it (the kernel's support 2h),
+    /// between its ends, and past the centre line up to `depth` beyond its ends too (what the
+    /// wall hides there from a particle beside an end), inside `domain`.
+    pub fn faces(&self, lattice: &Lattice, depth: f64, domain: &Rect) -> Vec<FaceSite> {
+        let (len, _) = self.axis();
+        let half = 0.5 * self.thickness;
+        let reach = half + 2.0 * depth;
+        let lo = [0, 1].map(|k| (self.from[k].min(self.to[k]) - reach).max(domain.min[k]));
+        let hi = [0, 1].map(|k| (self.from[k].max(self.to[k]) + reach).min(domain.max[k]));
+        let mut out = Vec::new();
+        for side in 0..2u32 {
+            // The left face's sites lie right of it: in the thickness (its own half, between
+            // the ends), or past the centre line within depth of the face.
+            let sign = if side == 0 { 1.0 } else { -1.0 };
+            for j in lattice.first(lo[1])..=lattice.last(hi[1]) {
+                for i in lattice.first(lo[0])..=lattice.last(hi[0]) {
+                    let pos = [(i as f64 + 0.5) * lattice.dx, (j as f64 + 0.5) * lattice.dx];
+                    let (along, across) = self.coordinates(pos);
+                    // Past the centre line to a billionth of the spacing (a site on it is in
+                    // both faces' own halves).
+                    let far = sign * across < -1e-9 * lattice.dx;
+                    let kept = if far {
+                        (-depth..=len + depth).contains(&along) && half - sign * across < depth
+                    } else {
+                        (0.0..=len).contains(&along) && self.holds(across)
+                    };
+                    if kept {
+                        let site = (i, j);
+                        out.push(FaceSite {
+                            site,
+                            pos,
+                            side,
+                            far,
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// A lattice site of a thin wall's face particle: its `side` (0 the left face, 1 the right),
+/// and whether it lies past the centre line (`far`: seen only where the wall hides it) or in
+/// the wall's own half (seen from that side always).
+#[derive(Debug, Clone, Copy)]
+pub struct FaceSite {
+    pub site: (i64, i64),
+    pub pos: [f64; 2],
+    pub side: u32,
+    pub far: bool,
 }
 
 impl Region {
@@ -51,6 +143,13 @@ impl Region {
                     [inner.max[0] + thickness, inner.max[1] + top],
                 )
             }
+            Region::Thin(w) => {
+                let half = 0.5 * w.thickness;
+                (
+                    [0, 1].map(|k| w.from[k].min(w.to[k]) - half),
+                    [0, 1].map(|k| w.from[k].max(w.to[k]) + half),
+                )
+            }
         }
     }
 
@@ -74,6 +173,7 @@ impl Region {
                 let (lo, hi) = self.bounds();
                 rect(lo, hi) - rect(inner.min, inner.max)
             }
+            Region::Thin(w) => w.axis().0 * w.thickness,
         }
     }
 
@@ -89,6 +189,10 @@ impl Region {
             Region::Tank { inner, .. } => {
                 let (lo, hi) = self.bounds();
                 in_rect(&Rect { min: lo, max: hi }, p) && !in_rect(inner, p)
+            }
+            Region::Thin(w) => {
+                let (along, across) = w.coordinates(p);
+                (0.0..=w.axis().0).contains(&along) && w.holds(across)
             }
         }
     }
@@ -127,12 +231,12 @@ impl Lattice {
     }
 
     /// Index of the first site at or above `v`.
-    fn first(&self, v: f64) -> i64 {
+    pub(super) fn first(&self, v: f64) -> i64 {
         (v / self.dx - 0.5).ceil() as i64
     }
 
     /// Index of the last site at or below `v`.
-    fn last(&self, v: f64) -> i64 {
+    pub(super) fn last(&self, v: f64) -> i64 {
         (v / self.dx - 0.5).floor() as i64
     }
 

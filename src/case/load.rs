@@ -96,6 +96,7 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
     let built = build::particles(
         &case,
         dx,
+        h,
         &walls,
         &regions,
         &materials,

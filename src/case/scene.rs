@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use super::geometry::Region;
+use super::geometry::{Region, ThinWall};
 use super::schema::{ConductivityLaw, InitialStress, KernelKind, MaterialKind, Rect};
 use crate::records::RecordSet;
 use crate::state::{
@@ -446,6 +446,16 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// The thin walls, in case order (their index is the one their face particles' tags hold).
+    pub fn thin_walls(&self) -> Vec<ThinWall> {
+        (self.wall_regions.iter())
+            .filter_map(|(r, _)| match r {
+                Region::Thin(w) => Some(*w),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Number of moving (non-wall) particles.
     pub fn moving_count(&self) -> usize {
         self.particles.len() - self.wall_count
@@ -617,7 +627,7 @@ impl Scene {
             let thickness = match region {
                 Region::Tank { thickness, .. } => *thickness,
                 Region::Rect(r) => (r.max[0] - r.min[0]).min(r.max[1] - r.min[1]),
-                Region::Polygon(_) | Region::Circle(_) => continue,
+                Region::Polygon(_) | Region::Circle(_) | Region::Thin(_) => continue,
             };
             // Lattice rounding: a wall of 2h within a hundredth of dx is 2h.
             if thickness < support - 0.01 * self.dx {

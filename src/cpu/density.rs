@@ -5,10 +5,10 @@ use rayon::prelude::*;
 
 use super::State;
 use super::lanes::{
-    Fields, GROUP, Inputs, LANES, LaneLoop, for_cell_chunks, lane_pass, lane_sum, lanes,
+    Fields, GROUP, Inputs, LANES, LaneLoop, for_cell_chunks, lane_pass, lane_sum, lanes, seen,
 };
 use crate::kernel::{
-    self, Support, dot, eos_pressure, for_neighbours, hydrostatic_coef, hydrostatic_slope,
+    self, Support, dot, eos_pressure, for_neighbours_of, hydrostatic_coef, hydrostatic_slope,
     kernel_grad_of, kernel_w, layer_volume, pow5,
 };
 use crate::state::{Control, Params, Particle, Pore, SOIL, is_fluid, is_moving, is_wall, phase_of};
@@ -71,6 +71,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
         norm_h,
     } = Support::of(params);
     let g = params.gravity;
+    let walls = kernel::thin_walls(params);
     let mut pis = [Particle::default(); N];
     let (mut delta_coef, mut delta_on, mut hydro_coef) = ([0.0f32; N], [false; N], [0.0f32; N]);
     let mut fluid_i = [false; N];
@@ -111,6 +112,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
             for q in 0..N {
                 let pi = pis[q];
                 let phase_i = pi.phase();
+                let seen = seen(walls, view, k0, pi.pos, pi.tag);
                 for l in 0..LANES {
                     let phase_j = phase_of(tag[l]);
                     let wall_j = is_wall(phase_j);
@@ -123,7 +125,8 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
                     let pair = ((l as u32) < in_row)
                         & (r2 < support2)
                         & (r2 != 0.0)
-                        & (wall_j | same | (fluid_i[q] & is_fluid(phase_j)));
+                        & (wall_j | same | (fluid_i[q] & is_fluid(phase_j)))
+                        & seen[l];
                     // Masked lanes take r = 2h so nothing below divides by zero.
                     let r2 = if pair { r2 } else { support2 };
                     let rr = r2.sqrt();
@@ -199,22 +202,30 @@ pub fn normalize_density(s: &mut State) {
             let mat = &params.materials[pi.material() as usize];
             let mut num = 0.0f32;
             let mut den = 0.0f32;
-            for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-                let pj = particles[j];
-                if pj.tag != pi.tag {
-                    return;
-                }
-                let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-                let r2 = r[0] * r[0] + r[1] * r[1];
-                if r2 >= support2 {
-                    return;
-                }
-                let vol_w = layer_volume(&pj, kernel::porosity(pore, j, params))
-                    * kernel_w(r2.sqrt(), h, params.kernel_norm, params.kernel);
-                let slope = hydrostatic_slope(pi.rho, pj.rho, mat);
-                num += (pj.rho + slope * dot(params.gravity, r)) * vol_w;
-                den += vol_w;
-            });
+            for_neighbours_of(
+                &pi,
+                particles,
+                params,
+                cell_start,
+                cell_count,
+                sorted,
+                |j| {
+                    let pj = particles[j];
+                    if pj.tag != pi.tag {
+                        return;
+                    }
+                    let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+                    let r2 = r[0] * r[0] + r[1] * r[1];
+                    if r2 >= support2 {
+                        return;
+                    }
+                    let vol_w = layer_volume(&pj, kernel::porosity(pore, j, params))
+                        * kernel_w(r2.sqrt(), h, params.kernel_norm, params.kernel);
+                    let slope = hydrostatic_slope(pi.rho, pj.rho, mat);
+                    num += (pj.rho + slope * dot(params.gravity, r)) * vol_w;
+                    den += vol_w;
+                },
+            );
             *out = num / den;
         });
 }

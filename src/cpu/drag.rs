@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use super::State;
 use super::lanes::{
     CellView, Fields, GROUP, Inputs, LANES, LaneLoop, Lanes, for_cell_chunks, lane_results,
-    lane_sum, lanes,
+    lane_sum, lanes, seen,
 };
 use crate::kernel::{Support, dot, kernel_w_of, porosity};
 use crate::state::{AIR, Params, Particle, Pore, SOIL, WATER, is_fluid, phase_of};
@@ -43,19 +43,24 @@ pub fn resistivity(p: &Particle, params: &Params) -> f32 {
     m.resistivity * (r * r * q * q * q)
 }
 
-/// V_j W_ij of the lanes of the chunk at `k0` (a row ending at `end`) for a particle at `pos`,
-/// the lanes outside the row, the support or the phases of `mask` (bits `1 << phase`, every
-/// material of them) zero: bit for bit the scalar `volume_weight` of each pair.
+/// V_j W_ij of the lanes of the chunk at `k0` (a row ending at `end`) for particle `pi`, the
+/// lanes outside the row, the support or the phases of `mask` (bits `1 << phase`, every
+/// material of them), and those `pi` does not see across the thin `walls`, zero: bit for bit
+/// the scalar `volume_weight` of each pair.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn volume_weights<const WENDLAND: bool>(
     view: &CellView,
     k0: usize,
     end: usize,
-    pos: [f32; 2],
+    pi: &Particle,
+    walls: &[[f32; 4]],
     mask: u32,
     sup: &Support,
     norm: f32,
 ) -> Lanes {
+    let pos = pi.pos;
+    let seen = seen(walls, view, k0, pos, pi.tag);
     let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
     let (vol, bit) = (
         lanes(&view.vol, k0),
@@ -66,7 +71,7 @@ fn volume_weights<const WENDLAND: bool>(
     for l in 0..LANES {
         let r = [pos[0] - x[l], pos[1] - y[l]];
         let r2 = dot(r, r);
-        let keep = ((l as u32) < in_row) & (r2 < sup.support2) & (bit[l] & mask != 0);
+        let keep = ((l as u32) < in_row) & (r2 < sup.support2) & (bit[l] & mask != 0) & seen[l];
         let w = vol[l] * kernel_w_of::<WENDLAND>(r2.sqrt(), sup.h, norm);
         out[l] = if keep { w } else { 0.0 };
     }
@@ -125,6 +130,7 @@ impl LaneLoop for DragLoop {
             cell_start,
         } = *input;
         let sup = Support::of(params);
+        let walls = crate::kernel::thin_walls(params);
         let norm = params.kernel_norm;
         let mut acc = [[[0.0f32; LANES]; 2]; N];
         let mut pis = [Particle::default(); N];
@@ -158,8 +164,9 @@ impl LaneLoop for DragLoop {
                     }
                     let i = ids[q];
                     let pi = pis[q];
-                    let w =
-                        volume_weights::<WENDLAND>(view, k0, end, pi.pos, target[q], &sup, norm);
+                    let w = volume_weights::<WENDLAND>(
+                        view, k0, end, &pi, walls, target[q], &sup, norm,
+                    );
                     let [sx, sy] = &mut acc[q];
                     match *self {
                         DragLoop::Own => {
@@ -297,6 +304,7 @@ impl LaneLoop for PoreLoop {
             ..
         } = *input;
         let sup = Support::of(params);
+        let walls = crate::kernel::thin_walls(params);
         let norm = params.kernel_norm;
         let mut acc = [[[0.0f32; LANES]; 4]; N];
         let fluid: [bool; N] = std::array::from_fn(|q| is_fluid(particles[ids[q]].phase()));
@@ -316,8 +324,9 @@ impl LaneLoop for PoreLoop {
                     if !fluid[q] {
                         continue;
                     }
-                    let pos = particles[ids[q]].pos;
-                    let w = volume_weights::<WENDLAND>(view, k0, end, pos, 1 << SOIL, &sup, norm);
+                    let pi = &particles[ids[q]];
+                    let w =
+                        volume_weights::<WENDLAND>(view, k0, end, pi, walls, 1 << SOIL, &sup, norm);
                     let [cover, solid_sum, fx, fy] = &mut acc[q];
                     for l in 0..LANES {
                         let ws = w[l] * solid[l];

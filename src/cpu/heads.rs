@@ -3,7 +3,7 @@
 //! volume at that density.
 
 use super::{State, simd};
-use crate::kernel::{Support, dot, eos_density, for_neighbours, kernel_w, porosity};
+use crate::kernel::{Support, dot, eos_density, for_neighbours_of, kernel_w, porosity};
 use crate::state::{AIR, Head, is_fluid, is_wall};
 
 /// The first head zone of `phase` that holds `pos`, if any.
@@ -36,7 +36,7 @@ pub fn hold_heads(s: &mut State) {
         let z = zone_of(zones, phase, pi.pos)?;
         let mat = &params.materials[pi.material() as usize];
         let mut sum_w = 0.0f32;
-        for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+        for_neighbours_of(&pi, src, params, cell_start, cell_count, sorted, |j| {
             let pj = &src[j];
             let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
             let r2 = dot(r, r);

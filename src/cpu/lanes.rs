@@ -294,6 +294,26 @@ pub fn lanes<T: Copy + Default>(v: &[T], k0: usize) -> [T; LANES] {
     out
 }
 
+/// Which lanes of the chunk at `k0` a particle at `pos` with tag `tag` sees across the thin
+/// walls `walls` (`kernel::sees`): every lane where the scene has none.
+#[inline(always)]
+pub fn seen(
+    walls: &[[f32; 4]],
+    view: &CellView,
+    k0: usize,
+    pos: [f32; 2],
+    tag: u32,
+) -> [bool; LANES] {
+    let mut out = [true; LANES];
+    if !walls.is_empty() {
+        let (x, y, t) = (lanes(&view.x, k0), lanes(&view.y, k0), lanes(&view.tag, k0));
+        for l in 0..LANES {
+            out[l] = kernel::sees(walls, pos, tag, [x[l], y[l]], t[l]);
+        }
+    }
+    out
+}
+
 /// Visits the cell block around the cell with coordinates `c` as `kernel::for_neighbours`
 /// does, but in chunks: `f(k0, end)` for each chunk of [`LANES`] slots starting at `k0` in a
 /// row whose slots end at `end` (lanes at `end` and beyond belong to the next row and must be

@@ -3,11 +3,11 @@
 //! the stress-tensor sum with artificial stress for soil (`soil_momentum`).
 
 use super::lanes::{
-    Fields, GROUP, Inputs, LANES, LaneLoop, for_cell_chunks, lane_pass, lane_sum, lanes,
+    Fields, GROUP, Inputs, LANES, LaneLoop, for_cell_chunks, lane_pass, lane_sum, lanes, seen,
 };
 use super::{State, simd};
 use crate::kernel::{
-    Support, dot, for_neighbours, kernel_grad, kernel_grad_of, kernel_w, layer_volume, porosity,
+    Support, dot, for_neighbours_of, kernel_grad, kernel_grad_of, kernel_w, layer_volume, porosity,
 };
 use crate::state::{
     AIR, Params, Particle, Pore, SOIL, Soil, WATER, is_fluid, is_moving, is_wall, phase_of,
@@ -46,62 +46,70 @@ fn soil_acceleration(
     ];
     let has_art_i = si.art != [0.0; 3];
     let mut acc = [0.0f32; 2];
-    for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-        if j == i {
-            return;
-        }
-        let pj = particles[j];
-        let wall_j = is_wall(pj.phase());
-        if !wall_j && pj.phase() != SOIL {
-            return;
-        }
-        let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-        let r2 = dot(r, r);
-        if r2 >= support2 || r2 == 0.0 {
-            return;
-        }
-        let rr = r2.sqrt();
-        let s = kernel_grad(rr, 1.0 / rr, inv_h, norm_h, params.kernel);
-        let grad = [r[0] * s, r[1] * s];
-        let sj = soil[j];
-        let (mut mj, mut rho_j, mut vj, mut art_j) = (pj.mass, pj.rho, pj.vel, sj.art);
-        if wall_j {
-            rho_j = mat.rho0;
-            mj = mat.rho0 * (pj.mass / pj.rho);
-            vj = sj.wall_vel;
-            art_j = [0.0; 3];
-        }
-        // Two soils meet with the mean of their alpha c0, and their stresses as (sigma_i +
-        // sigma_j) / (rho_i rho_j) (the WGSL loop says why).
-        let rho2_j = rho_j * rho_j;
-        let (coef, stress_term) = if !wall_j && pj.tag != pi.tag {
-            let mj_params = &params.materials[pj.material() as usize];
-            let rho_ij = pi.rho * rho_j;
-            (
-                -(0.5 * (mat.alpha * mat.c0 + mj_params.alpha * mj_params.c0)) * h,
-                [0, 1, 2].map(|k| (si.stress[k] + sj.stress[k]) / rho_ij),
-            )
-        } else {
-            (visc_coef, [0, 1, 2].map(|k| ti[k] + sj.stress[k] / rho2_j))
-        };
-        // Walls carry the mirrored soil velocity (free-slip: the normal part only).
-        let vr = dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], r).min(0.0);
-        let visc = coef * vr / ((r2 + eps) * (0.5 * (pi.rho + rho_j)));
-        let mut t = [
-            stress_term[0] - visc,
-            stress_term[1] - visc,
-            stress_term[2] - 0.0,
-        ];
-        if has_art_i || art_j != [0.0; 3] {
-            let f = kernel_w(rr, h, params.kernel_norm, params.kernel) * mat.inv_w_dx;
-            let fe = f.powf(ART_EXPONENT);
-            for k in 0..3 {
-                t[k] += fe * (si.art[k] + art_j[k]);
+    for_neighbours_of(
+        &pi,
+        particles,
+        params,
+        cell_start,
+        cell_count,
+        sorted,
+        |j| {
+            if j == i {
+                return;
             }
-        }
-        acc[0] += mj * (t[0] * grad[0] + t[2] * grad[1]);
-        acc[1] += mj * (t[2] * grad[0] + t[1] * grad[1]);
-    });
+            let pj = particles[j];
+            let wall_j = is_wall(pj.phase());
+            if !wall_j && pj.phase() != SOIL {
+                return;
+            }
+            let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+            let r2 = dot(r, r);
+            if r2 >= support2 || r2 == 0.0 {
+                return;
+            }
+            let rr = r2.sqrt();
+            let s = kernel_grad(rr, 1.0 / rr, inv_h, norm_h, params.kernel);
+            let grad = [r[0] * s, r[1] * s];
+            let sj = soil[j];
+            let (mut mj, mut rho_j, mut vj, mut art_j) = (pj.mass, pj.rho, pj.vel, sj.art);
+            if wall_j {
+                rho_j = mat.rho0;
+                mj = mat.rho0 * (pj.mass / pj.rho);
+                vj = sj.wall_vel;
+                art_j = [0.0; 3];
+            }
+            // Two soils meet with the mean of their alpha c0, and their stresses as (sigma_i +
+            // sigma_j) / (rho_i rho_j) (the WGSL loop says why).
+            let rho2_j = rho_j * rho_j;
+            let (coef, stress_term) = if !wall_j && pj.tag != pi.tag {
+                let mj_params = &params.materials[pj.material() as usize];
+                let rho_ij = pi.rho * rho_j;
+                (
+                    -(0.5 * (mat.alpha * mat.c0 + mj_params.alpha * mj_params.c0)) * h,
+                    [0, 1, 2].map(|k| (si.stress[k] + sj.stress[k]) / rho_ij),
+                )
+            } else {
+                (visc_coef, [0, 1, 2].map(|k| ti[k] + sj.stress[k] / rho2_j))
+            };
+            // Walls carry the mirrored soil velocity (free-slip: the normal part only).
+            let vr = dot([pi.vel[0] - vj[0], pi.vel[1] - vj[1]], r).min(0.0);
+            let visc = coef * vr / ((r2 + eps) * (0.5 * (pi.rho + rho_j)));
+            let mut t = [
+                stress_term[0] - visc,
+                stress_term[1] - visc,
+                stress_term[2] - 0.0,
+            ];
+            if has_art_i || art_j != [0.0; 3] {
+                let f = kernel_w(rr, h, params.kernel_norm, params.kernel) * mat.inv_w_dx;
+                let fe = f.powf(ART_EXPONENT);
+                for k in 0..3 {
+                    t[k] += fe * (si.art[k] + art_j[k]);
+                }
+            }
+            acc[0] += mj * (t[0] * grad[0] + t[2] * grad[1]);
+            acc[1] += mj * (t[2] * grad[0] + t[1] * grad[1]);
+        },
+    );
     acc
 }
 
@@ -136,7 +144,7 @@ fn pore_pressure_force(
     let (mut sum_rw, mut sum_g, mut sum_pg) = ([0.0f32; 2], [0.0f32; 2], [0.0f32; 2]);
     // sum V grad W (x_j - x_i)^T: xx, xy, yx, yy.
     let mut moments = [0.0f32; 4];
-    for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+    for_neighbours_of(pi, particles, params, cell_start, cell_count, sorted, |j| {
         let pj = &particles[j];
         if pj.phase() != SOIL && !is_fluid(pj.phase()) {
             return;
@@ -344,12 +352,13 @@ struct Owner {
 
 /// Adds the pair terms of one chunk to particle i's lane sums: the WGSL loop's terms (its own
 /// fluid and walls, `met` as i's fluid meets them; with `CROSS`, the other fluid's volume form
-/// too), branch-free.
+/// too), branch-free, over the lanes it `seen`s across the thin walls.
 #[inline(always)]
 fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
     o: &Owner,
     c: &Chunk,
     met: &Met,
+    seen: &[bool; LANES],
     sup: &Support,
     acc: &mut [[f32; LANES]; 2],
 ) {
@@ -368,7 +377,7 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
         let wall_j = is_wall(c.phase[l]);
         let same = wall_j | (c.phase[l] == o.phase);
         let other = CROSS & (c.phase[l] == o.other);
-        let pair = ((l as u32) < c.in_row) & (r2 < support2) & (r2 != 0.0);
+        let pair = ((l as u32) < c.in_row) & (r2 < support2) & (r2 != 0.0) & seen[l];
         // Masked lanes take r = 2h so nothing below divides by zero.
         let near = pair & (same | other);
         let same = pair & same;
@@ -462,6 +471,7 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
             repulsion: params.interface_repulsion,
         };
     }
+    let walls = crate::kernel::thin_walls(params);
     let mut acc = [[[0.0f32; LANES]; 2]; N];
     for_cell_chunks(
         cell,
@@ -505,14 +515,15 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
             };
             for q in 0..N {
                 let o = &owners[q];
+                let seen = seen(walls, view, k0, o.pi.pos, o.pi.tag);
                 if !WITH_AIR {
-                    chunk_terms::<false, WENDLAND>(o, &c, &c.water, &sup, &mut acc[q]);
+                    chunk_terms::<false, WENDLAND>(o, &c, &c.water, &seen, &sup, &mut acc[q]);
                 } else {
                     let met = if o.air { &c.air } else { &c.water };
                     if c.phase.contains(&o.other) {
-                        chunk_terms::<true, WENDLAND>(o, &c, met, &sup, &mut acc[q]);
+                        chunk_terms::<true, WENDLAND>(o, &c, met, &seen, &sup, &mut acc[q]);
                     } else {
-                        chunk_terms::<false, WENDLAND>(o, &c, met, &sup, &mut acc[q]);
+                        chunk_terms::<false, WENDLAND>(o, &c, met, &seen, &sup, &mut acc[q]);
                     }
                 }
             }

@@ -4,7 +4,9 @@
 //! `carry` with the density's first-order correction.
 
 use super::{State, simd};
-use crate::kernel::{Support, dot, for_neighbours, kernel_grad, kernel_w, layer_volume, porosity};
+use crate::kernel::{
+    Support, dot, for_neighbours_of, kernel_grad, kernel_w, layer_volume, porosity,
+};
 use crate::state::{is_fluid, is_wall};
 
 /// Lind et al.'s anti-clumping weight (the WGSL `CLUMP_R`).
@@ -41,7 +43,7 @@ pub fn shift(s: &mut State) {
             }
             let (mut grad_c, mut grad_rho) = ([0.0f32; 2], [0.0f32; 2]);
             let (mut div_r, mut beside_other) = (0.0f32, false);
-            for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+            for_neighbours_of(&pi, src, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
                 let wall_j = is_wall(pj.phase());
                 if j == i || !(wall_j || is_fluid(pj.phase())) {

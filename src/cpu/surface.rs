@@ -2,7 +2,7 @@
 //! continuum surface force of the water-air interface (Adami et al. 2010).
 
 use super::{State, simd};
-use crate::kernel::{Support, dot, for_neighbours, kernel_grad, layer_volume, porosity};
+use crate::kernel::{Support, dot, for_neighbours_of, kernel_grad, layer_volume, porosity};
 use crate::state::{is_fluid, phase_of};
 
 /// A colour gradient below `NORMAL_MIN / h` gives no normal (the WGSL `NORMAL_MIN`).
@@ -36,7 +36,7 @@ pub fn colour_gradient(s: &mut State) {
             }
             let vol_i = layer_volume(&pi, porosity(pore, i, params));
             let mut grad = [0.0f32; 2];
-            for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+            for_neighbours_of(&pi, src, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
                 if !other_fluid(pi.tag, pj.tag) {
                     return;
@@ -91,7 +91,7 @@ pub fn surface_tension(s: &mut State) {
             let ni = [gi[0] / len_i, gi[1] / len_i];
             // M = sum_j V_j s r r^T (xx, xy, yy), G = sum_j V_j s r (n_j - n_i)^T (xx, xy, yx, yy).
             let (mut m, mut g) = ([0.0f32; 3], [0.0f32; 4]);
-            for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+            for_neighbours_of(&pi, src, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
                 if j == i || !is_fluid(pj.phase()) {
                     return;

@@ -3,7 +3,7 @@
 
 use super::{State, simd};
 use crate::kernel::{
-    Support, eos_density, for_neighbours, kernel_w, layer_volume, porosity, volume_weight,
+    Support, eos_density, for_neighbours_of, kernel_w, layer_volume, porosity, volume_weight,
 };
 use crate::state::{SOIL, WALL_NO_SLIP, WATER, is_fluid};
 
@@ -29,7 +29,7 @@ pub fn wall_state(s: &mut State) {
             let mut sum_rw = [0.0f32; 2];
             let mut sum_rho_r = [0.0f32; 2];
             let mut sum_vw = [0.0f32; 2];
-            for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
+            for_neighbours_of(&pi, src, params, cell_start, cell_count, sorted, |j| {
                 let pj = src[j];
                 if !is_fluid(pj.phase()) {
                     return;
@@ -132,34 +132,43 @@ pub fn wall_stress(s: &mut State) {
             let mut sum_vw = [0.0f32; 2];
             let (mut water, mut own) = (0.0f32, 0.0f32);
             let sup = Support::of(params);
-            for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
-                let pj = particles[j];
-                if pj.phase() == WATER {
-                    water += volume_weight(pi.pos, &pj, porosity(pore, j, params), &sup, params);
-                    return;
-                }
-                if pj.phase() != SOIL {
-                    return;
-                }
-                let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
-                let r2 = r[0] * r[0] + r[1] * r[1];
-                if r2 >= support2 {
-                    return;
-                }
-                let w = kernel_w(r2.sqrt(), h, params.kernel_norm, params.kernel);
-                sum_w += w;
-                for (sum, s) in sum_sw.iter_mut().zip(read[j].stress) {
-                    *sum += s * w;
-                }
-                let buoyancy = params.materials[pj.material() as usize].buoyancy;
-                for k in 0..2 {
-                    sum_rw[k] += r[k] * w;
-                    sum_rho_r[k] += pj.rho * w * r[k];
-                    sum_rho_b_r[k] += pj.rho * buoyancy * w * r[k];
-                    sum_vw[k] += pj.vel[k] * w;
-                }
-                own += layer_volume(&pj, porosity(pore, j, params)) * w;
-            });
+            for_neighbours_of(
+                &pi,
+                particles,
+                params,
+                cell_start,
+                cell_count,
+                sorted,
+                |j| {
+                    let pj = particles[j];
+                    if pj.phase() == WATER {
+                        water +=
+                            volume_weight(pi.pos, &pj, porosity(pore, j, params), &sup, params);
+                        return;
+                    }
+                    if pj.phase() != SOIL {
+                        return;
+                    }
+                    let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+                    let r2 = r[0] * r[0] + r[1] * r[1];
+                    if r2 >= support2 {
+                        return;
+                    }
+                    let w = kernel_w(r2.sqrt(), h, params.kernel_norm, params.kernel);
+                    sum_w += w;
+                    for (sum, s) in sum_sw.iter_mut().zip(read[j].stress) {
+                        *sum += s * w;
+                    }
+                    let buoyancy = params.materials[pj.material() as usize].buoyancy;
+                    for k in 0..2 {
+                        sum_rw[k] += r[k] * w;
+                        sum_rho_r[k] += pj.rho * w * r[k];
+                        sum_rho_b_r[k] += pj.rho * buoyancy * w * r[k];
+                        sum_vw[k] += pj.vel[k] * w;
+                    }
+                    own += layer_volume(&pj, porosity(pore, j, params)) * w;
+                },
+            );
             let mut stress = [0.0f32; 4];
             let mut v = [0.0f32; 2];
             if sum_w > 0.0 {

@@ -2,7 +2,7 @@
 //! as `pore_state` computes it, its mass n rho V so that it fills its lattice site's volume V
 //! with n of its fluid, and the scene's initial `Pore` records.
 
-use crate::kernel::kernel_w;
+use crate::kernel::{kernel_w, sees, thin_walls};
 use crate::observe::Bins;
 use crate::state::{Params, Particle, Pore, SOIL, is_fluid};
 
@@ -12,6 +12,7 @@ pub fn initial(particles: &mut [Particle], params: &Params) -> Vec<Pore> {
     let h = params.h;
     let position = |p: &Particle| [p.pos[0] as f64, p.pos[1] as f64];
     let bins = Bins::new(particles.iter().map(position), 2.0 * h as f64);
+    let walls = thin_walls(params);
     let mut pores = vec![Pore::default(); particles.len()];
     for (i, pi) in particles.iter().enumerate() {
         if !is_fluid(pi.phase()) {
@@ -23,7 +24,7 @@ pub fn initial(particles: &mut [Particle], params: &Params) -> Vec<Pore> {
             let pj = &particles[j];
             let r = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
             let r2 = r[0] * r[0] + r[1] * r[1];
-            if r2 >= 4.0 * h * h {
+            if r2 >= 4.0 * h * h || !sees(walls, pi.pos, pi.tag, pj.pos, pj.tag) {
                 continue;
             }
             let w = pj.mass / pj.rho * kernel_w(r2.sqrt(), h, params.kernel_norm, params.kernel);
