@@ -142,6 +142,7 @@ struct Params {
     drag: f32,
     wall_material: u32,
     n_thin_walls: u32,
+    thin_reach: f32,
     thin_walls: array<vec4<f32>, MAX_THIN_WALLS>,
 }
 

@@ -96,12 +96,13 @@ fn own_volume_sum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     let sup = support();
     var own = 0.0;
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             if (phase_of(pj.tag) == phase_i) {
@@ -131,12 +132,13 @@ fn drag_coefficient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_
     let res_i = resistivity(pi);
     let n_i = porosity(i);
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             if (in_mask(other, pj.tag)) {
@@ -165,12 +167,13 @@ fn drag(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let n_i = porosity(i);
     var sum = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             if (!in_mask(other, pj.tag)) {
@@ -219,12 +222,13 @@ fn pore_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     var solid = 0.0;
     var flux = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             if (phase_of(pj.tag) == SOIL) {

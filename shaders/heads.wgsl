@@ -51,11 +51,12 @@ fn hold_heads(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     let sup = support();
     var sum_w = 0.0;
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let pj = particles[sorted[k]];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             let r = pi.pos - pj.pos;

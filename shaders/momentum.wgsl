@@ -42,6 +42,7 @@ fn soil_acceleration(i: u32, pi: Particle) -> vec2<f32> {
     let has_art_i = any(si.art != vec3<f32>(0.0));
     var acc = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
@@ -50,7 +51,7 @@ fn soil_acceleration(i: u32, pi: Particle) -> vec2<f32> {
                 continue;
             }
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             let phase_j = phase_of(pj.tag);
@@ -145,12 +146,13 @@ fn pore_pressure_force(pi: Particle) -> vec2<f32> {
     var sum_pg = vec2<f32>(0.0);
     var moments = vec4<f32>(0.0); // sum V grad W (x_j - x_i)^T: xx, xy, yx, yy
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             let phase_j = phase_of(pj.tag);
@@ -241,6 +243,7 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
     let fluid_mass_i = pi.mass / n_i;
     var acc = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
@@ -249,7 +252,7 @@ fn momentum(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgrou
                 continue;
             }
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             let phase_j = phase_of(pj.tag);

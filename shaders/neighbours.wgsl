@@ -74,12 +74,13 @@ fn sees(pos_i: vec2<f32>, tag_i: u32, pos_j: vec2<f32>, tag_j: u32) -> bool {
         let d = seg.zw - seg.xy;
         let ei = d.x * (pos_i.y - a.y) - d.y * (pos_i.x - a.x);
         let ej = d.x * (pos_j.y - a.y) - d.y * (pos_j.x - a.x);
+        // The crossing x = i + t (j - i), t = ei / (ei - ej), within the wall, times ei - ej.
         var hidden = false;
         if (ei * ej < 0.0) {
-            let t = ei / (ei - ej);
-            let x = vec2<f32>(pos_i.x + t * (pos_j.x - pos_i.x), pos_i.y + t * (pos_j.y - pos_i.y));
-            let s = dot(x - a, d);
-            hidden = s >= 0.0 && s <= dot(d, d);
+            let de = ei - ej;
+            let s = dot(pos_i - a, d) * de + ei * dot(pos_j - pos_i, d);
+            let dd = dot(d, d) * de;
+            hidden = s >= min(dd, 0.0) && s <= max(dd, 0.0);
         }
         let fi = face_of(tag_i, w);
         let fj = face_of(tag_j, w);
@@ -105,6 +106,37 @@ fn sees(pos_i: vec2<f32>, tag_i: u32, pos_j: vec2<f32>, tag_j: u32) -> bool {
         }
     }
     return true;
+}
+
+// Whether particle i must have its pairs tested by `sees`: a face particle, or one within
+// params.thin_reach of a thin wall's centre line (farther, it sees every neighbour but the
+// faces' particles). Twin: `kernel::near_thin_wall`.
+fn near_thin_wall(pos: vec2<f32>, tag: u32) -> bool {
+    if (((tag >> FACE_SHIFT) & FACE_MASK) != 0u) {
+        return true;
+    }
+    let reach2 = params.thin_reach * params.thin_reach;
+    for (var w = 0u; w < params.n_thin_walls; w++) {
+        let seg = params.thin_walls[w];
+        let a = seg.xy;
+        let d = seg.zw - seg.xy;
+        let r = pos - a;
+        let s = clamp(dot(r, d) / dot(d, d), 0.0, 1.0);
+        let off = vec2<f32>(r.x - s * d.x, r.y - s * d.y);
+        if (dot(off, off) < reach2) {
+            return true;
+        }
+    }
+    return false;
+}
+
+// `sees` for a particle i `near_thin_wall` says is `near` (or not): the same answer, the pair
+// test only where it can matter. Twin: `kernel::sees_from`.
+fn sees_from(near: bool, pos_i: vec2<f32>, tag_i: u32, pos_j: vec2<f32>, tag_j: u32) -> bool {
+    if (!near) {
+        return ((tag_j >> FACE_SHIFT) & FACE_MASK) == 0u;
+    }
+    return sees(pos_i, tag_i, pos_j, tag_j);
 }
 
 // The face of thin wall w a tag's particle stands on: 1 its left face, -1 its right one, 0

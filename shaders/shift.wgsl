@@ -52,12 +52,13 @@ fn shift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups)
     var div_r = 0.0;
     var beside_other = false;
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             let phase_j = phase_of(pj.tag);

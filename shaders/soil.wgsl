@@ -144,6 +144,7 @@ fn soil_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     var l = vec4<f32>(0.0);
     var b = vec4<f32>(0.0);
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
@@ -152,7 +153,7 @@ fn soil_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
                 continue;
             }
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             var vj = pj.vel;

@@ -48,12 +48,13 @@ fn colour_gradient(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
     let vol_i = layer_volume(i, pi);
     var grad = vec2<f32>(0.0);
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             if (!other_fluid(pi.tag, pj.tag)) {
@@ -97,12 +98,13 @@ fn surface_tension(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_w
     var m = vec3<f32>(0.0); // xx, xy, yy
     var g = vec4<f32>(0.0); // xx, xy, yx, yy
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             let phase_j = phase_of(pj.tag);

@@ -33,12 +33,13 @@ fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     var water = 0.0;
     var own = 0.0;
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             if (!is_fluid(phase_of(pj.tag))) {
@@ -126,12 +127,13 @@ fn wall_stress(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     var water = 0.0;
     var own = 0.0;
     let c = cell_coords(pi.pos);
+    let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {
         let range = neighbour_row(c, n);
         for (var k = range.x; k < range.y; k++) {
             let j = sorted[k];
             let pj = particles[j];
-            if (!sees(pi.pos, pi.tag, pj.pos, pj.tag)) {
+            if (!sees_from(near_i, pi.pos, pi.tag, pj.pos, pj.tag)) {
                 continue;
             }
             let phase_j = phase_of(pj.tag);

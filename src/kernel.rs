@@ -235,15 +235,20 @@ pub fn sees(walls: &[[f32; 4]], pos_i: [f32; 2], tag_i: u32, pos_j: [f32; 2], ta
         let d = [seg[2] - seg[0], seg[3] - seg[1]];
         let ei = d[0] * (pos_i[1] - a[1]) - d[1] * (pos_i[0] - a[0]);
         let ej = d[0] * (pos_j[1] - a[1]) - d[1] * (pos_j[0] - a[0]);
+        // The pair's segment crosses the line at x = i + t (j - i), t = ei / (ei - ej), within
+        // the wall where 0 <= (x - a) . d <= d . d: times ei - ej (the sign of ei), without the
+        // division.
         let mut hidden = false;
         if ei * ej < 0.0 {
-            let t = ei / (ei - ej);
-            let x = [
-                pos_i[0] + t * (pos_j[0] - pos_i[0]),
-                pos_i[1] + t * (pos_j[1] - pos_i[1]),
-            ];
-            let s = dot([x[0] - a[0], x[1] - a[1]], d);
-            hidden = s >= 0.0 && s <= dot(d, d);
+            let de = ei - ej;
+            let r = [pos_j[0] - pos_i[0], pos_j[1] - pos_i[1]];
+            let s = dot([pos_i[0] - a[0], pos_i[1] - a[1]], d) * de + ei * dot(r, d);
+            let (lo, hi) = if de > 0.0 {
+                (0.0, dot(d, d) * de)
+            } else {
+                (dot(d, d) * de, 0.0)
+            };
+            hidden = s >= lo && s <= hi;
         }
         let (fi, fj) = (face_of(tag_i, w as u32), face_of(tag_j, w as u32));
         if fi == 0.0 && fj == 0.0 {
@@ -270,6 +275,45 @@ pub fn sees(walls: &[[f32; 4]], pos_i: [f32; 2], tag_i: u32, pos_j: [f32; 2], ta
         }
     }
     true
+}
+
+/// Whether particle i (position and tag) must have its pairs tested by [`sees`]: a face
+/// particle, or one within `params.thin_reach` of a thin wall's centre line. Farther, the wall
+/// hides none of its neighbours (their pairs' segments cannot reach the line) and it sees none
+/// of the faces' particles (those on its side's face within 2h stand past the line, hidden
+/// from nothing it can see through; those in the wall, farther than 2h), which [`sees_from`]
+/// takes without the test. Twin of `neighbours.wgsl: near_thin_wall`.
+#[inline(always)]
+pub fn near_thin_wall(walls: &[[f32; 4]], reach: f32, pos: [f32; 2], tag: u32) -> bool {
+    if (tag >> FACE_SHIFT) & FACE_MASK != 0 {
+        return true;
+    }
+    walls.iter().any(|seg| {
+        let a = [seg[0], seg[1]];
+        let d = [seg[2] - seg[0], seg[3] - seg[1]];
+        let r = [pos[0] - a[0], pos[1] - a[1]];
+        let s = (dot(r, d) / dot(d, d)).clamp(0.0, 1.0);
+        let off = [r[0] - s * d[0], r[1] - s * d[1]];
+        dot(off, off) < reach * reach
+    })
+}
+
+/// [`sees`] for a particle i [`near_thin_wall`] says is `near` (or not): the same answer, the
+/// pair test only where it can matter.
+#[inline(always)]
+pub fn sees_from(
+    near: bool,
+    walls: &[[f32; 4]],
+    pos_i: [f32; 2],
+    tag_i: u32,
+    pos_j: [f32; 2],
+    tag_j: u32,
+) -> bool {
+    if near {
+        sees(walls, pos_i, tag_i, pos_j, tag_j)
+    } else {
+        (tag_j >> FACE_SHIFT) & FACE_MASK == 0
+    }
 }
 
 /// The face of thin wall `w` a tag's particle stands on: 1 its left face, -1 its right one, 0
@@ -335,9 +379,13 @@ pub fn for_neighbours_of(
     mut f: impl FnMut(usize),
 ) {
     let walls = thin_walls(params);
+    if walls.is_empty() {
+        return for_neighbours(pi.pos, params, cell_start, cell_count, sorted, f);
+    }
+    let near = near_thin_wall(walls, params.thin_reach, pi.pos, pi.tag);
     for_neighbours(pi.pos, params, cell_start, cell_count, sorted, |j| {
         let pj = &particles[j];
-        if sees(walls, pi.pos, pi.tag, pj.pos, pj.tag) {
+        if sees_from(near, walls, pi.pos, pi.tag, pj.pos, pj.tag) {
             f(j)
         }
     });

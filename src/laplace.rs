@@ -345,14 +345,20 @@ mod tests {
     /// A thin pile in deep ground against the closed form (the slit half-plane mapped by
     /// w = sqrt(z^2 + D^2), phi = 1/2 - Re(arcsin(w / D)) / pi downstream): the head 0.28518 at
     /// (D/2, -D) and 0.11123 at (D, -D/2) from the pile's foot, Terzaghi's factor h_cr / (i_cr D)
-    /// = 2.8252. The grid's pile is two cells thick, so the error is first order in the cell:
-    /// the values at 40 cells per D lie within 2 %, and the factor extrapolated from 20 and 40
-    /// cells per D within 1.5 %.
+    /// = 2.8252. A pile two cells thick, or of no thickness between two columns of cells (their
+    /// faces cut): the error is first order in the cell, the values at 40 cells per D within
+    /// 2 %, and the factor extrapolated from 20 and 40 cells per D within 1.5 %.
     #[test]
     fn deep_ground_matches_the_closed_form() {
+        for thick in [true, false] {
+            deep_ground_at(thick);
+        }
+    }
+
+    fn deep_ground_at(thick: bool) {
         let d = 0.1;
         let solve = |cells: f64| {
-            let half = d / cells;
+            let half = if thick { d / cells } else { 1e-9 };
             let g = SheetPileBox {
                 width: 12.0 * d,
                 depth: 6.0 * d,
@@ -364,16 +370,24 @@ mod tests {
         let (coarse, fine) = (solve(20.0), solve(40.0));
         for (x, y, exact) in [(6.5 * d, 5.0 * d, 0.28518), (7.0 * d, 5.5 * d, 0.11123)] {
             let got = fine.phi(x, y);
+            eprintln!("thick {thick}: phi({x}, {y}) = {got:.5}, exact {exact}");
             assert!(
                 (got / exact - 1.0).abs() < 0.02,
-                "phi({x}, {y}) = {got:.5}, exact {exact}"
+                "thick {thick}: phi({x}, {y}) = {got:.5}, exact {exact}"
             );
         }
         let factor = |s: &Seepage| s.critical_head_loss(1.0) / d;
         let extrapolated = 2.0 * factor(&fine) - factor(&coarse);
+        eprintln!(
+            "thick {thick}: factor {:.4} (20 cells per D), {:.4} (40), extrapolated \
+             {extrapolated:.4}",
+            factor(&coarse),
+            factor(&fine)
+        );
         assert!(
             (extrapolated / 2.8252 - 1.0).abs() < 0.015,
-            "factor {:.4} (20 cells per D), {:.4} (40), extrapolated {extrapolated:.4}",
+            "thick {thick}: factor {:.4} (20 cells per D), {:.4} (40), extrapolated \
+             {extrapolated:.4}",
             factor(&coarse),
             factor(&fine)
         );

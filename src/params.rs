@@ -119,6 +119,10 @@ pub fn params_for(scene: &Scene) -> Params {
         drag: drag.map_or(0.0, |d| d.coefficient as f32),
         wall_material: scene.wall_material(),
         n_thin_walls: scene.thin_walls().len() as u32,
+        thin_reach: (scene.thin_walls().iter())
+            .map(|w| 2.0 * scene.h + 0.5 * w.thickness + 1e-3 * scene.h)
+            .fold(0.0, f64::max) as f32,
+        _pad: [0; 3],
         thin_walls: thin_walls(scene),
     }
 }

@@ -292,7 +292,7 @@ impl Soil {
     }
 }
 
-/// Uniform parameters of a simulation, written once. 1712 bytes.
+/// Uniform parameters of a simulation, written once. 1728 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Params {
@@ -350,6 +350,13 @@ pub struct Params {
     pub wall_material: u32,
     /// Thin walls in `thin_walls`.
     pub n_thin_walls: u32,
+    /// How near a thin wall's centre line a particle must be for `kernel::sees` to test its
+    /// pairs: 2h plus the thickest wall's half thickness, plus h / 1000 (0 without thin
+    /// walls). Farther, it sees every neighbour but the faces' particles
+    /// (`kernel::near_thin_wall`).
+    pub thin_reach: f32,
+    /// The WGSL array below is 16-byte aligned.
+    pub _pad: [u32; 3],
     /// Thin walls: the ends a, b (a.x, a.y, b.x, b.y) of each one's centre line, m, moved out
     /// along it by dx / 1000 so that a lattice pair's line through an end is decided alike on
     /// every backend. No pair interacts across a centre line (`kernel::sees`).

@@ -93,6 +93,43 @@ fn geometry_outside_the_domain_is_rejected() {
 }
 
 #[test]
+fn a_malformed_thin_wall_names_its_field() {
+    let segment = |v: &mut serde_json::Value, s: serde_json::Value| v["walls"][1]["segment"] = s;
+    let msg = error_in("thin_gate", |v| {
+        segment(
+            v,
+            serde_json::json!({ "from": [0.2, 0.0], "to": [0.2, 0.3], "thickness": -0.001 }),
+        )
+    });
+    assert_mentions(&msg, &["walls[1].segment.thickness", "-0.001"]);
+    let msg = error_in("thin_gate", |v| {
+        segment(
+            v,
+            serde_json::json!({ "from": [0.2, 0.1], "to": [0.2, 0.1] }),
+        )
+    });
+    assert_mentions(&msg, &["walls[1].segment.to", "must differ"]);
+    let msg = error_in("thin_gate", |v| {
+        segment(
+            v,
+            serde_json::json!({ "from": [0.2, 0.1], "to": [0.2, 0.9] }),
+        )
+    });
+    assert_mentions(&msg, &["walls[1].segment", "outside the domain"]);
+    let msg = error_in("thin_gate", |v| {
+        v["walls"][1]["rectangle"] = serde_json::json!({ "min": [0.1, 0.1], "max": [0.2, 0.2] })
+    });
+    assert_mentions(&msg, &["walls[1]", "exactly one shape", "segment"]);
+    let msg = error_in("thin_gate", |v| {
+        let wall = v["walls"][1].clone();
+        for _ in 0..4 {
+            v["walls"].as_array_mut().unwrap().push(wall.clone());
+        }
+    });
+    assert_mentions(&msg, &["walls[5].segment", "at most 4 thin walls"]);
+}
+
+#[test]
 fn unknown_material_is_named() {
     let msg = error_after(|v| v["bodies"][0]["material"] = serde_json::json!("mud"));
     assert_mentions(&msg, &["bodies[0].material", "mud", "water"]);

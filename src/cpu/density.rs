@@ -34,13 +34,13 @@ impl LaneLoop for Continuity {
     type Out = f32;
 
     #[inline(always)]
-    fn sums<const N: usize, const WENDLAND: bool>(
+    fn sums<const N: usize, const WENDLAND: bool, const WALLS: u8>(
         &self,
         input: &Inputs,
         cell: [i32; 2],
         ids: [usize; GROUP],
     ) -> [f32; GROUP] {
-        continuity_rates::<N, WENDLAND>(input, cell, ids)
+        continuity_rates::<N, WENDLAND, WALLS>(input, cell, ids)
     }
 }
 
@@ -48,7 +48,7 @@ impl LaneLoop for Continuity {
 /// coordinates `cell`: the WGSL loop's pair terms, summed in lanes, each chunk loaded once for
 /// all of them.
 #[inline(always)]
-fn continuity_rates<const N: usize, const WENDLAND: bool>(
+fn continuity_rates<const N: usize, const WENDLAND: bool, const WALLS: u8>(
     input: &Inputs,
     cell: [i32; 2],
     ids: [usize; GROUP],
@@ -71,7 +71,6 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
         norm_h,
     } = Support::of(params);
     let g = params.gravity;
-    let walls = kernel::thin_walls(params);
     let mut pis = [Particle::default(); N];
     let (mut delta_coef, mut delta_on, mut hydro_coef) = ([0.0f32; N], [false; N], [0.0f32; N]);
     let mut fluid_i = [false; N];
@@ -112,7 +111,7 @@ fn continuity_rates<const N: usize, const WENDLAND: bool>(
             for q in 0..N {
                 let pi = pis[q];
                 let phase_i = pi.phase();
-                let seen = seen(walls, view, k0, pi.pos, pi.tag);
+                let seen = seen::<WALLS>(params, view, k0, pi.pos, pi.tag);
                 for l in 0..LANES {
                     let phase_j = phase_of(tag[l]);
                     let wall_j = is_wall(phase_j);

@@ -49,18 +49,18 @@ pub fn resistivity(p: &Particle, params: &Params) -> f32 {
 /// the scalar `volume_weight` of each pair.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn volume_weights<const WENDLAND: bool>(
+fn volume_weights<const WENDLAND: bool, const WALLS: u8>(
     view: &CellView,
     k0: usize,
     end: usize,
     pi: &Particle,
-    walls: &[[f32; 4]],
+    params: &Params,
     mask: u32,
     sup: &Support,
     norm: f32,
 ) -> Lanes {
     let pos = pi.pos;
-    let seen = seen(walls, view, k0, pos, pi.tag);
+    let seen = seen::<WALLS>(params, view, k0, pos, pi.tag);
     let (x, y) = (lanes(&view.x, k0), lanes(&view.y, k0));
     let (vol, bit) = (
         lanes(&view.vol, k0),
@@ -114,7 +114,7 @@ impl LaneLoop for DragLoop {
     type Out = [f32; 2];
 
     #[inline(always)]
-    fn sums<const N: usize, const WENDLAND: bool>(
+    fn sums<const N: usize, const WENDLAND: bool, const WALLS: u8>(
         &self,
         input: &Inputs,
         cell: [i32; 2],
@@ -130,7 +130,6 @@ impl LaneLoop for DragLoop {
             cell_start,
         } = *input;
         let sup = Support::of(params);
-        let walls = crate::kernel::thin_walls(params);
         let norm = params.kernel_norm;
         let mut acc = [[[0.0f32; LANES]; 2]; N];
         let mut pis = [Particle::default(); N];
@@ -164,8 +163,8 @@ impl LaneLoop for DragLoop {
                     }
                     let i = ids[q];
                     let pi = pis[q];
-                    let w = volume_weights::<WENDLAND>(
-                        view, k0, end, &pi, walls, target[q], &sup, norm,
+                    let w = volume_weights::<WENDLAND, WALLS>(
+                        view, k0, end, &pi, params, target[q], &sup, norm,
                     );
                     let [sx, sy] = &mut acc[q];
                     match *self {
@@ -289,7 +288,7 @@ impl LaneLoop for PoreLoop {
     type Out = [f32; 4];
 
     #[inline(always)]
-    fn sums<const N: usize, const WENDLAND: bool>(
+    fn sums<const N: usize, const WENDLAND: bool, const WALLS: u8>(
         &self,
         input: &Inputs,
         cell: [i32; 2],
@@ -304,7 +303,6 @@ impl LaneLoop for PoreLoop {
             ..
         } = *input;
         let sup = Support::of(params);
-        let walls = crate::kernel::thin_walls(params);
         let norm = params.kernel_norm;
         let mut acc = [[[0.0f32; LANES]; 4]; N];
         let fluid: [bool; N] = std::array::from_fn(|q| is_fluid(particles[ids[q]].phase()));
@@ -325,8 +323,16 @@ impl LaneLoop for PoreLoop {
                         continue;
                     }
                     let pi = &particles[ids[q]];
-                    let w =
-                        volume_weights::<WENDLAND>(view, k0, end, pi, walls, 1 << SOIL, &sup, norm);
+                    let w = volume_weights::<WENDLAND, WALLS>(
+                        view,
+                        k0,
+                        end,
+                        pi,
+                        params,
+                        1 << SOIL,
+                        &sup,
+                        norm,
+                    );
                     let [cover, solid_sum, fx, fy] = &mut acc[q];
                     for l in 0..LANES {
                         let ws = w[l] * solid[l];

@@ -19,7 +19,10 @@ use crate::kernel::for_neighbour_rows;
 use std::ops::Range;
 
 use crate::kernel::{self, eos_density};
-use crate::state::{KERNEL_WENDLAND_C2, Params, Particle, Pore, Rate, SOIL, is_moving, is_wall};
+use crate::state::{
+    FACE_MASK, FACE_SHIFT, KERNEL_WENDLAND_C2, Params, Particle, Pore, Rate, SOIL, is_moving,
+    is_wall,
+};
 
 /// Width of a lane chunk.
 pub const LANES: usize = 8;
@@ -294,24 +297,39 @@ pub fn lanes<T: Copy + Default>(v: &[T], k0: usize) -> [T; LANES] {
     out
 }
 
+/// A lane loop's thin-wall mode (its `WALLS` parameter): the scene has none; its particles are
+/// all far from them (`kernel::near_thin_wall`: they only must not see the faces' particles);
+/// or one is near one (every pair tested).
+pub const NO_WALLS: u8 = 0;
+pub const FAR_WALLS: u8 = 1;
+pub const NEAR_WALLS: u8 = 2;
+
 /// Which lanes of the chunk at `k0` a particle at `pos` with tag `tag` sees across the thin
-/// walls `walls` (`kernel::sees`): every lane where the scene has none.
+/// walls in mode `WALLS` (`kernel::sees_from`): every lane without them, all but the faces'
+/// particles far from them, the pairs `kernel::sees` keeps near one.
 #[inline(always)]
-pub fn seen(
-    walls: &[[f32; 4]],
+pub fn seen<const WALLS: u8>(
+    params: &Params,
     view: &CellView,
     k0: usize,
     pos: [f32; 2],
     tag: u32,
 ) -> [bool; LANES] {
-    let mut out = [true; LANES];
-    if !walls.is_empty() {
-        let (x, y, t) = (lanes(&view.x, k0), lanes(&view.y, k0), lanes(&view.tag, k0));
-        for l in 0..LANES {
-            out[l] = kernel::sees(walls, pos, tag, [x[l], y[l]], t[l]);
+    match WALLS {
+        NO_WALLS => [true; LANES],
+        FAR_WALLS => lanes(&view.tag, k0).map(|t| (t >> FACE_SHIFT) & FACE_MASK == 0),
+        _ => {
+            // Only the lanes in the support: the rest are masked by the pass.
+            let (x, y, t) = (lanes(&view.x, k0), lanes(&view.y, k0), lanes(&view.tag, k0));
+            let support2 = 4.0 * params.h * params.h;
+            let walls = kernel::thin_walls(params);
+            std::array::from_fn(|l| {
+                let r = [pos[0] - x[l], pos[1] - y[l]];
+                r[0] * r[0] + r[1] * r[1] >= support2
+                    || kernel::sees(walls, pos, tag, [x[l], y[l]], t[l])
+            })
         }
     }
-    out
 }
 
 /// Visits the cell block around the cell with coordinates `c` as `kernel::for_neighbours`
@@ -417,11 +435,13 @@ pub struct Inputs<'a> {
 }
 
 /// A lane loop: the sums of the first `N` of the particles `ids`, which share the cell with
-/// coordinates `cell`, under the cubic B-spline or (`WENDLAND`) Wendland C2. Implementations
-/// are `#[inline(always)]`, so that they compile into each block of [`by_cell`].
+/// coordinates `cell`, under the cubic B-spline or (`WENDLAND`) Wendland C2, with the pairs
+/// thin walls hide masked as the `WALLS` mode has it ([`seen`]: the test compiled only into the
+/// groups near a thin wall). Implementations are `#[inline(always)]`, so that they compile into
+/// each block of [`by_cell`].
 pub trait LaneLoop: Sync {
     type Out: Copy + Send;
-    fn sums<const N: usize, const WENDLAND: bool>(
+    fn sums<const N: usize, const WENDLAND: bool, const WALLS: u8>(
         &self,
         input: &Inputs,
         cell: [i32; 2],
@@ -486,7 +506,13 @@ pub fn run_lanes<L: LaneLoop>(
     lane: L,
     write: impl FnMut(usize, L::Out),
 ) {
-    let wendland = input.params.kernel == KERNEL_WENDLAND_C2;
+    let params = input.params;
+    let wendland = params.kernel == KERNEL_WENDLAND_C2;
+    let thin = params.n_thin_walls > 0;
+    let near = |i: usize| {
+        let p = &input.particles[i];
+        kernel::near_thin_wall(kernel::thin_walls(params), params.thin_reach, p.pos, p.tag)
+    };
     by_cell(
         input.params,
         particle_cell,
@@ -501,12 +527,25 @@ pub fn run_lanes<L: LaneLoop>(
                     n += 1;
                 }
             }
-            let sums = match (n, wendland) {
-                (0, _) => return,
-                (1, true) => lane.sums::<1, true>(input, cell, kept),
-                (1, false) => lane.sums::<1, false>(input, cell, kept),
-                (_, true) => lane.sums::<2, true>(input, cell, kept),
-                (_, false) => lane.sums::<2, false>(input, cell, kept),
+            let walls = match thin {
+                false => NO_WALLS,
+                true if kept[..n].iter().any(|&i| near(i)) => NEAR_WALLS,
+                true => FAR_WALLS,
+            };
+            let sums = match (n, wendland, walls) {
+                (0, _, _) => return,
+                (1, true, NO_WALLS) => lane.sums::<1, true, NO_WALLS>(input, cell, kept),
+                (1, false, NO_WALLS) => lane.sums::<1, false, NO_WALLS>(input, cell, kept),
+                (_, true, NO_WALLS) => lane.sums::<2, true, NO_WALLS>(input, cell, kept),
+                (_, false, NO_WALLS) => lane.sums::<2, false, NO_WALLS>(input, cell, kept),
+                (1, true, FAR_WALLS) => lane.sums::<1, true, FAR_WALLS>(input, cell, kept),
+                (1, false, FAR_WALLS) => lane.sums::<1, false, FAR_WALLS>(input, cell, kept),
+                (_, true, FAR_WALLS) => lane.sums::<2, true, FAR_WALLS>(input, cell, kept),
+                (_, false, FAR_WALLS) => lane.sums::<2, false, FAR_WALLS>(input, cell, kept),
+                (1, true, _) => lane.sums::<1, true, NEAR_WALLS>(input, cell, kept),
+                (1, false, _) => lane.sums::<1, false, NEAR_WALLS>(input, cell, kept),
+                (_, true, _) => lane.sums::<2, true, NEAR_WALLS>(input, cell, kept),
+                (_, false, _) => lane.sums::<2, false, NEAR_WALLS>(input, cell, kept),
             };
             for q in 0..n {
                 out[at[q]] = Some(sums[q]);

@@ -276,16 +276,16 @@ impl LaneLoop for FluidMomentum {
     type Out = [f32; 2];
 
     #[inline(always)]
-    fn sums<const N: usize, const WENDLAND: bool>(
+    fn sums<const N: usize, const WENDLAND: bool, const WALLS: u8>(
         &self,
         input: &Inputs,
         cell: [i32; 2],
         ids: [usize; GROUP],
     ) -> [[f32; 2]; GROUP] {
         let mut accs = if self.air {
-            fluid_accelerations::<N, WENDLAND, true>(input, cell, ids)
+            fluid_accelerations::<N, WENDLAND, true, WALLS>(input, cell, ids)
         } else {
-            fluid_accelerations::<N, WENDLAND, false>(input, cell, ids)
+            fluid_accelerations::<N, WENDLAND, false, WALLS>(input, cell, ids)
         };
         for q in 0..N {
             let g = body_force(input.params, &input.particles[ids[q]]);
@@ -430,7 +430,12 @@ fn chunk_terms<const CROSS: bool, const WENDLAND: bool>(
 /// scene of water only) the loop reads nothing of air's; a chunk without the other fluid skips
 /// its terms.
 #[inline(always)]
-fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: bool>(
+fn fluid_accelerations<
+    const N: usize,
+    const WENDLAND: bool,
+    const WITH_AIR: bool,
+    const WALLS: u8,
+>(
     input: &Inputs,
     cell: [i32; 2],
     ids: [usize; GROUP],
@@ -471,7 +476,6 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
             repulsion: params.interface_repulsion,
         };
     }
-    let walls = crate::kernel::thin_walls(params);
     let mut acc = [[[0.0f32; LANES]; 2]; N];
     for_cell_chunks(
         cell,
@@ -515,7 +519,7 @@ fn fluid_accelerations<const N: usize, const WENDLAND: bool, const WITH_AIR: boo
             };
             for q in 0..N {
                 let o = &owners[q];
-                let seen = seen(walls, view, k0, o.pi.pos, o.pi.tag);
+                let seen = seen::<WALLS>(params, view, k0, o.pi.pos, o.pi.tag);
                 if !WITH_AIR {
                     chunk_terms::<false, WENDLAND>(o, &c, &c.water, &seen, &sup, &mut acc[q]);
                 } else {
