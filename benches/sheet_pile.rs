@@ -1,17 +1,19 @@
 //! Seepage failure around a sheet pile (`cases/sheet_pile.json`, the paper's Figs. 16-18) against
 //! the Laplace solution on the same box and Terzaghi's prism criterion from it
-//! (`sph3::laplace`, VALIDATION.md section 4).
+//! (`sph3::laplace`, VALIDATION.md section 4). The pile is the cases' thin wall, 5 mm of steel
+//! with its downstream face at x = 0.40 m, at every spacing.
 //!
 //! `ramp` (default): the case's schedule, its steps scaled to the prism criterion h_T of the
-//! pile as modelled at this spacing (4 dx thick): 0.5 h_T held 1 s, then 0.7, 0.8, 0.9
-//! (held 1 s), 0.95, 1.0, 1.05 and 1.1 h_T (0.5 s each), each step reached in 0.1 s. Prints,
-//! at the end of each hold, the heave, the exit gradient, the soil and water speed and the pore
-//! pressure at the tensiometer point, and where piping starts (the heave past 0.5 dx with the
-//! soil at the tensiometer point faster than 0.05 m/s); at the end of the first hold the pore
-//! pressures against the Laplace solution at every lattice point of the sand 2h from the walls
-//! and the pile. `--svg DIR` writes the ramp's time series (`sheet_pile_ramp.svg`), the heave,
-//! exit gradient and soil speed against the head loss (`sheet_pile_heave.svg`) and pictures of
-//! the end state (`sheet_pile_{speed,pressure,shear_strain_rate}.png`) there.
+//! 5 mm pile: 0.5 h_T held 1 s, then 0.7, 0.8, 0.9 (held 1 s), 0.95, 1.0, 1.05 and 1.1 h_T
+//! (0.5 s each), each step reached in 0.1 s. Prints, at the end of each hold, the heave, the
+//! exit gradient, the soil and water speed and the pore pressure at the tensiometer point, and
+//! the onset of failure as the experiment saw it: the first hold at whose end the soil at the
+//! tensiometer point moves faster than 10x its seepage creep at the end of the 0.5 h_T hold,
+//! with the heave still growing over the hold's second half; at the end of the first hold the
+//! pore pressures against the Laplace solution at every lattice point of the sand 2h from the
+//! walls and the pile. `--svg DIR` writes the ramp's time series (`sheet_pile_ramp.svg`), the
+//! heave, exit gradient and soil speed against the head loss (`sheet_pile_heave.svg`) and
+//! pictures of the end state (`sheet_pile_{speed,pressure,shear_strain_rate}.png`) there.
 //!
 //! `holds`: h / h_T = 0.8, 0.9, 1.0 and 1.1 (or those `--heads 1.1,1.4` gives) each from rest
 //! (reached in 0.3 s, held to 1.5 s or the `--until` time), printing heave and speed at 1.5 s
@@ -21,7 +23,7 @@
 //! `--dilatancy DEG` (its dilatancy angle).
 //!
 //! `cargo bench --bench sheet_pile -- [ramp|holds] [--dx 0.01] [--backend cpu|gpu] [--svg DIR]
-//! [--heads F,F] [--until T] [--law LAW] [--dilatancy DEG]` (dx = 10 mm: the ramp about 8
+//! [--heads F,F] [--until T] [--law LAW] [--dilatancy DEG]` (dx = 10 mm: the ramp about 25
 //! minutes on 2 CPU cores; dx = 5 mm about 8x that).
 
 mod common;
@@ -42,16 +44,20 @@ const I_CR: f64 = 1.65 / 1.7;
 const WIDTH: f64 = 0.8;
 const SAND_TOP: f64 = 0.3;
 const TIP: f64 = 0.2;
-const PILE_X: f64 = 0.4;
+const PILE_FACE: f64 = 0.4;
+const PILE_THICKNESS: f64 = 0.005;
 const DOWNSTREAM_LEVEL: f64 = 0.48;
 const TENSIOMETER: [f64; 2] = [0.45, 0.2];
+/// The closed reservoirs' pressurisation, Pa (their levels stand 0.10 m above the heads).
+const RESERVOIR_OFFSET: f64 = 981.0;
 
-/// The pile as modelled: 4 dx thick about its axis.
-fn geometry(dx: f64) -> SheetPileBox {
+/// The pile as the cases give it: 5 mm thick, its downstream face at `PILE_FACE` (at every
+/// spacing; `dx` only for the callers' symmetry).
+fn geometry(_dx: f64) -> SheetPileBox {
     SheetPileBox {
         width: WIDTH,
         depth: SAND_TOP,
-        pile: [PILE_X - 2.0 * dx, PILE_X + 2.0 * dx],
+        pile: [PILE_FACE - PILE_THICKNESS, PILE_FACE],
         tip: TIP,
     }
 }
@@ -74,8 +80,6 @@ fn scene(dx: f64, schedule: &[[f64; 2]], variant: &Variant) -> Scene {
         if let Some(psi) = variant.dilatancy {
             v["materials"]["sand"]["dilatancy_angle"] = serde_json::json!(psi);
         }
-        v["walls"][1]["rectangle"]["min"][0] = serde_json::json!(g.pile[0]);
-        v["walls"][1]["rectangle"]["max"][0] = serde_json::json!(g.pile[1]);
         let levels: Vec<[f64; 2]> = (schedule.iter())
             .map(|&[t, h]| [t, DOWNSTREAM_LEVEL + h])
             .collect();
@@ -179,12 +183,15 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>, variant: &Varian
          (pile {:.0} mm thick) h_T = {h_t:.4} m = {:.3} i_cr D; Laplace exit gradient at the \
          pile {:.3} h / m",
         scene.moving_count(),
-        4000.0 * dx,
+        1000.0 * PILE_THICKNESS,
         h_t / (I_CR * 0.1),
         laplace.exit_gradient(geometry(dx).pile[1] + dx, 2.0 * dx)
     );
     let mut sim = Simulation::new(scene.clone(), backend).unwrap();
-    let (start, mut series, mut piping) = (Instant::now(), Vec::new(), None::<Reading>);
+    let (start, mut series, mut onset) = (Instant::now(), Vec::new(), None::<Reading>);
+    // The soil's creep at the end of the first hold, and each hold's heave at its middle.
+    let mut creep = f64::NAN;
+    let mut mid_heave = f64::NAN;
     let end = points.last().unwrap()[0];
     let mut next_end = 0;
     println!(
@@ -201,20 +208,32 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>, variant: &Varian
         let state = sim.snapshot().unwrap();
         let r = read(&scene, &state, t);
         series.push(r);
-        if piping.is_none() && r.heave > 0.5 * dx && r.soil_speed > 0.05 {
-            piping = Some(r);
-            println!(
-                "piping at t = {t:.2} s, h = {:.4} m = {:.3} h_T: heave {:.2} dx, soil {:.3} m/s, \
-                 water {:.3} m/s, p {:.0} Pa at the tensiometer point",
-                r.h,
-                r.h / h_t,
-                r.heave / dx,
-                r.soil_speed,
-                r.water_speed,
-                r.p
-            );
+        if next_end < ends.len() {
+            let (end_t, hold) = (ends[next_end].0, steps[next_end].1);
+            if (t - (end_t - 0.5 * hold)).abs() < 5e-3 {
+                mid_heave = r.heave;
+            }
         }
         if next_end < ends.len() && t >= ends[next_end].0 - 1e-9 {
+            if next_end == 0 {
+                creep = r.soil_speed;
+            } else if onset.is_none() && r.soil_speed > 10.0 * creep && r.heave > mid_heave {
+                onset = Some(r);
+                println!(
+                    "onset at the end of the {:.2} h_T hold (h = {:.4} m): the soil at the \
+                     tensiometer point at {:.2e} m/s, {:.0}x its creep at 0.5 h_T; heave {:.3} \
+                     dx, {:+.3} dx over the hold's second half; pore pressure there {:.0} Pa \
+                     ({:.0} Pa against a free surface 0.08 m above the sand)",
+                    ends[next_end].1,
+                    r.h,
+                    r.soil_speed,
+                    r.soil_speed / creep,
+                    r.heave / dx,
+                    (r.heave - mid_heave) / dx,
+                    r.p,
+                    r.p - RESERVOIR_OFFSET
+                );
+            }
             println!(
                 "{:5.2}  {t:5.2}  {:10.3}  {:11.3}  {:12.2e}  {:13.2e}  {:6.0}  {:9.4}",
                 ends[next_end].1,
@@ -226,6 +245,7 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>, variant: &Varian
                 r.loosest
             );
             if next_end == 0 {
+                // The flow before failure.
                 let ps = &state.particles;
                 let (max, rms, n) =
                     pressure_error(&laplace, &scene, ps, [r.h, DOWNSTREAM_LEVEL], 2.0 * scene.h);
@@ -245,6 +265,9 @@ fn ramp(dx: f64, backend: BackendChoice, svg_dir: Option<&str>, variant: &Varian
         if t >= end {
             break;
         }
+    }
+    if onset.is_none() {
+        println!("no onset: the ground stood through the schedule");
     }
     println!(
         "wall time {:.0} s for {:.2} s simulated",

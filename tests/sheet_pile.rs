@@ -11,12 +11,12 @@ use sph3::observe::observed;
 const DX: f64 = 0.01;
 const DOWNSTREAM_LEVEL: f64 = 0.48;
 
-/// The box as the case models it: the pile 4 dx thick about x = 0.4.
+/// The box as the case gives it: the pile 5 mm thick, its downstream face at x = 0.4.
 fn geometry() -> SheetPileBox {
     SheetPileBox {
         width: 0.8,
         depth: 0.3,
-        pile: [0.4 - 2.0 * DX, 0.4 + 2.0 * DX],
+        pile: [0.395, 0.4],
         tip: 0.2,
     }
 }
@@ -26,7 +26,9 @@ fn geometry() -> SheetPileBox {
 /// lattice point of the sand 2h from walls and pile; the exit gradient largest at the pile; no
 /// heave (below 0.02 dx); the run healthy throughout. The GPU (lavapipe runs this case at a
 /// tenth of the CPU path's rate on two cores) runs the first 0.03 s, the head rising, and its pore
-/// pressures at the same points lie within 0.5 % of rho_w g h of the CPU path's.
+/// pressures at the same points lie within 0.5 % of rho_w g h of the CPU path's, h the head
+/// held (at 0.03 s the head is 15 % of it, and one ulp of an f32 density at c0 = 100 m/s,
+/// 0.61 Pa, is 0.28 % of rho_w g h then: rounding alone takes a few).
 #[test]
 fn seepage_under_the_pile_matches_the_laplace_solution() {
     let laplace = Seepage::solve(geometry(), 0.0025);
@@ -82,10 +84,11 @@ fn seepage_under_the_pile_matches_the_laplace_solution() {
         let h_then = observed(&scene, &state, 0.03, "head_loss").unwrap();
         let field = |ps| pressure_field(&laplace, &scene, ps, [h_then, DOWNSTREAM_LEVEL], clear);
         let (a, b) = (field(&cpu.particles), field(&state.particles));
+        // In units of rho_w g h (the field's are of the head then).
         let off = a
             .iter()
             .zip(&b)
-            .map(|(a, b)| (a - b).abs())
+            .map(|(a, b)| (a - b).abs() * h_then / h)
             .fold(0.0, f64::max);
         eprintln!(
             "{backend:?} at t = 0.03 s: pore pressures within {:.3} % of the CPU path's",
