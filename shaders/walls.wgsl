@@ -28,10 +28,7 @@ fn wall_state(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgr
     var sum_pw = 0.0;
     var sum_rw = vec2<f32>(0.0);
     var sum_rho_r = vec2<f32>(0.0);
-    var sum_rho_b_r = vec2<f32>(0.0);
     var sum_vw = vec2<f32>(0.0);
-    var water = 0.0;
-    var own = 0.0;
     let c = cell_coords(pi.pos);
     let near_i = near_thin_wall(pi.pos, pi.tag);
     for (var n = 0u; n < NEIGHBOUR_ROWS; n++) {

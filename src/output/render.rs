@@ -9,7 +9,7 @@ use super::font;
 use crate::case::Scene;
 use crate::error::{Error, Result};
 use crate::snapshot::Snapshot;
-use crate::state::{SOIL, WATER, is_moving, is_wall};
+use crate::state::{FACE_MASK, FACE_SHIFT, SOIL, WATER, is_moving, is_wall};
 
 /// Height of the legend strip under the domain, pixels.
 pub const LEGEND: usize = 40;
@@ -255,7 +255,9 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
     let palette = material_colours(scene);
     for i in rest.into_iter().chain(carrying) {
         let p = &particles[i];
-        if !(is_moving(p.phase()) || is_wall(p.phase())) {
+        // A thin wall's faces' particles share their sites: the wall is drawn as a line below.
+        let face = (p.tag >> FACE_SHIFT) & FACE_MASK != 0;
+        if !(is_moving(p.phase()) || is_wall(p.phase())) || face {
             continue;
         }
         let c = match values[i] {
@@ -266,6 +268,20 @@ pub fn render(scene: &Scene, snapshot: &Snapshot, field: &str, time: f64, width:
         let x = (p.pos[0] as f64 - d.min[0]) * scale;
         let y = (d.max[1] - p.pos[1] as f64) * scale;
         img.disc(x, y, r, c);
+    }
+
+    // Thin walls: their centre lines at their thickness, at least 3 px.
+    for wall in scene.thin_walls() {
+        let px = |q: [f64; 2]| [(q[0] - d.min[0]) * scale, (d.max[1] - q[1]) * scale];
+        let (a, b) = (px(wall.from), px(wall.to));
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let steps = (2.0 * len).ceil().max(1.0) as usize;
+        let radius = (0.5 * wall.thickness * scale).max(1.5);
+        for k in 0..=steps {
+            let t = k as f64 / steps as f64;
+            let at = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+            img.disc(at[0], at[1], radius, WALL_COLOUR);
+        }
     }
 
     // Legend: the field and the time on the first row; the scale bar, then the colour bar and
