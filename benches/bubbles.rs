@@ -46,6 +46,17 @@ fn masses(ps: &[Particle]) -> [(usize, f64); 2] {
 fn tc1_run(dx: f64, backend: BackendChoice) -> (Vec<[f64; 4]>, Simulation) {
     let scene = case("rising_bubble", |v| {
         v["particle_spacing"] = serde_json::json!(dx);
+        // Walls at least 2h thick: the case's 0.05 are 2h at its own spacing.
+        let w = (4.0 * dx).max(0.05);
+        v["domain"] = serde_json::json!({
+            "min": [-w - 0.01, -w - 0.01], "max": [1.01 + w, 2.01 + w]
+        });
+        v["walls"] = serde_json::json!([
+            { "rectangle": { "min": [-w, -w], "max": [1.0 + w, 0.0] }, "slip": "no_slip" },
+            { "rectangle": { "min": [-w, 2.0], "max": [1.0 + w, 2.0 + w] }, "slip": "no_slip" },
+            { "rectangle": { "min": [-w, 0.0], "max": [0.0, 2.0] }, "slip": "free" },
+            { "rectangle": { "min": [1.0, 0.0], "max": [1.0 + w, 2.0] }, "slip": "free" }
+        ]);
     });
     let mut sim = Simulation::new(scene.clone(), backend).unwrap();
     let start = masses(&scene.particles);

@@ -1,5 +1,5 @@
 //! Air beside water (VALIDATION.md section 5): the Laplace pressure jump of a bubble at rest,
-//! Hysing et al.'s rising bubble (test case 1) at 40 particles per diameter, the same bubble at
+//! Hysing et al.'s rising bubble (test case 1) at 20 particles per diameter, the same bubble at
 //! a density ratio of 1000, and real air bubbles in water (`cases/bubbles_in_water.json`), on
 //! both backends.
 
@@ -99,6 +99,22 @@ fn a_bubble_at_rest_holds_the_laplace_jump() {
     }
 }
 
+/// Hysing's test case 1 at 20 particles per diameter (`dx` = 0.025), its walls 2h = 0.1 thick
+/// (the case's 0.05 are 2h at its own spacing), then `edit`.
+fn test_case_1_at_20_per_diameter(edit: impl FnOnce(&mut serde_json::Value)) -> Scene {
+    common::case_with("rising_bubble", |v| {
+        v["particle_spacing"] = serde_json::json!(0.025);
+        v["domain"] = serde_json::json!({ "min": [-0.11, -0.11], "max": [1.11, 2.11] });
+        v["walls"] = serde_json::json!([
+            { "rectangle": { "min": [-0.1, -0.1], "max": [1.1, 0.0] }, "slip": "no_slip" },
+            { "rectangle": { "min": [-0.1, 2.0], "max": [1.1, 2.1] }, "slip": "no_slip" },
+            { "rectangle": { "min": [-0.1, 0.0], "max": [0.0, 2.0] }, "slip": "free" },
+            { "rectangle": { "min": [1.0, 0.0], "max": [1.1, 2.0] }, "slip": "free" }
+        ]);
+        edit(v);
+    })
+}
+
 /// Runs `scene` on the CPU path to `end`, reading (t, centroid, rise velocity, circularity)
 /// every 0.01 and checking its health at each; returns the rows and the last state.
 fn bubble_record(scene: &Scene, end: f64) -> (Vec<[f64; 4]>, Snapshot) {
@@ -120,15 +136,15 @@ fn bubble_record(scene: &Scene, end: f64) -> (Vec<[f64; 4]>, Snapshot) {
     }
 }
 
-/// Hysing et al.'s test case 1 (`cases/rising_bubble.json`, 40 particles per diameter) to
-/// t = 3 on the CPU path, healthy throughout: the centroid at t = 3 within 2 % of 1.0813, the
+/// Hysing et al.'s test case 1 (`cases/rising_bubble.json` at 20 particles per diameter; the
+/// case's own 40 and finer run in `benches/bubbles.rs`) to t = 3 on the CPU path, healthy throughout: the centroid at t = 3 within 2 % of 1.0813, the
 /// largest rise velocity within 5 % of 0.2417 and reached within 0.05 of t = 0.921; each
 /// fluid's particles and mass exact; no particle of one fluid caught in the other; the smallest
 /// circularity within 3 % of 0.9013. The GPU runs 0.04 s, and its bubble's centroid,
 /// rise velocity and circularity agree with the CPU path's (within 1e-5, 1 % and 1e-3).
 #[test]
-fn hysing_test_case_1_at_40_particles_per_diameter() {
-    let scene = common::case_with("rising_bubble", |_| {});
+fn hysing_test_case_1_at_20_particles_per_diameter() {
+    let scene = test_case_1_at_20_per_diameter(|_| {});
     let (rows, last) = bubble_record(&scene, 3.0);
     let c = hysing_tc1(&rows).unwrap();
     eprintln!(
@@ -242,16 +258,7 @@ fn stable_to(scene: &Scene, end: f64, check: f64, gpu_end: f64) -> Snapshot {
 /// repulsion 2 particles are caught at t = 0.75; with neither, none.)
 #[test]
 fn the_bubble_holds_at_a_density_ratio_of_1000() {
-    let scene = common::case_with("rising_bubble", |v| {
-        v["particle_spacing"] = serde_json::json!(0.025);
-        // Walls 2h = 0.1 thick at this spacing (the case's 0.05 are 2h at its own).
-        v["domain"] = serde_json::json!({ "min": [-0.11, -0.11], "max": [1.11, 2.11] });
-        v["walls"] = serde_json::json!([
-            { "rectangle": { "min": [-0.1, -0.1], "max": [1.1, 0.0] }, "slip": "no_slip" },
-            { "rectangle": { "min": [-0.1, 2.0], "max": [1.1, 2.1] }, "slip": "no_slip" },
-            { "rectangle": { "min": [-0.1, 0.0], "max": [0.0, 2.0] }, "slip": "free" },
-            { "rectangle": { "min": [1.0, 0.0], "max": [1.1, 2.0] }, "slip": "free" }
-        ]);
+    let scene = test_case_1_at_20_per_diameter(|v| {
         v["materials"]["bubble"]["density"] = serde_json::json!(1.0);
         v["materials"]["bubble"]["viscosity_alpha"] = serde_json::json!(0.1);
         v["interface_repulsion"] = serde_json::json!(0.02);

@@ -309,11 +309,12 @@ const DOWNSTREAM_LEVEL: f64 = 0.48;
 /// The sheet pile on layered ground (`cases/layered_sheet_pile.json`): Terzaghi's criterion from
 /// the layered Laplace solution, above the homogeneous box's (the less permeable layer below the
 /// tip leaves more of the head to be lost beside the pile); at h = 0.5 h_T, raised in 0.2 s and
-/// held to 1.2 s, the pore pressure within 3 % of rho_w g h of the layered Laplace solution at
+/// held to 0.5 s, the pore pressure within 3 % of rho_w g h of the layered Laplace solution at
 /// every lattice point of the ground 2h from walls and pile, closer than to the homogeneous
 /// solution; no heave. The steady seepage depends on the conductivities' ratio only, so both
 /// are taken ten times the case's, which drains the less permeable layer within the hold (at
-/// the case's own, its consolidation takes about a second: c_v = 0.013 m^2/s over 0.1 m). The
+/// the case's own, its consolidation takes about a second: c_v = 0.013 m^2/s over 0.1 m; at
+/// ten times, the RMS error is 0.60..0.62 % from 0.3 s to 1.2 s). The
 /// GPU runs the first 0.01 s against the CPU path.
 #[test]
 fn seepage_under_a_pile_on_layered_ground_matches_its_laplace_solution() {
@@ -378,7 +379,7 @@ fn seepage_under_a_pile_on_layered_ground_matches_its_laplace_solution() {
 }
 
 /// How long the layered sheet pile holds 0.5 h_T, s.
-const HOLD: f64 = 1.2;
+const HOLD: f64 = 0.5;
 
 /// A granular column of two materials side by side (`cases/two_soils_collapse.json`, here at
 /// dx = 5 mm) collapsing to t = 1 s: each material's mass exact (no particle lost), the
