@@ -1,122 +1,213 @@
-//! Self-weight consolidation of a saturated layer against Terzaghi, with the model's own
-//! storage: the sand of `cases/submerged_layer.json`, 0.1 m deep under 0.1 m of water, E = 1 MPa,
-//! started with zero effective stress. Undrained at first, the skeleton's buoyant weight goes to
-//! the pore water in the ratio B = m_v / (m_v + S) (m_v = 1 / M, S = n / (rho_w c0^2), the weakly
-//! compressible pore water's storage per unit volume); the excess then drains through the top with
-//! c_v = k / (gamma_w (m_v + S)). Prints the excess pore pressure at 0.09 m depth and the
-//! settlement against the closed form at each time, for the water's delta-SPH coefficient as
-//! the case has it and as given (`-- --delta 0.02 0`), on the CPU path.
+//! Terzaghi's one-dimensional consolidation (`cases/consolidation.json`) at each spacing of
+//! `--dx` (default 0.01,0.005,0.0025): the layer's excess pore pressure at relative depths
+//! 0.25, 0.5 and 0.9 and its average degree of consolidation U at T_v = 0.05, 0.2, 0.5 and 1,
+//! and the settlement at T_v = 2, against the closed form for the model's own storage
+//! (`sph3::consolidation`), with the run time. `--slip no_slip` runs it between no-slip walls,
+//! `--filter N` with the Eq. (5) filter every N steps (the case's default otherwise), `--c0 C`
+//! with the water's sound speed C (its storage n / (rho_w c0^2) follows), and
+//! `--svg DIR` writes the isochrones beside Terzaghi's (`consolidation_isochrones.svg`).
 //!
-//! `cargo bench --bench consolidation [-- --delta D ...] [--no-filter]` (about 40 s a run).
+//! `cargo bench --bench consolidation [-- --dx D[,D...]] [--slip free|no_slip] [--filter N]
+//! [--c0 C] [--backend cpu|gpu] [--svg DIR]` (dx = 5 mm about a minute on 2 CPU cores, 2.5 mm about 8x).
 
 mod common;
 
-use std::f64::consts::PI;
+use std::time::Instant;
 
-use common::{G, case};
-use sph3::case::Quantity;
-use sph3::observe::{Select, heave, probe};
-use sph3::state::{SOIL, WATER};
+use common::case;
+use sph3::consolidation::{Layer, excess, excess_profile, mean_excess};
+use sph3::observe::{Select, heave};
+use sph3::output::plot::{Scale, Series, svg};
+use sph3::state::SOIL;
 use sph3::{BackendChoice, Simulation};
 
+/// The case's layer: its depth and width, and the free water's level, m.
 const DEPTH: f64 = 0.1;
-const WATER_TOP: f64 = 0.2;
-const N: f64 = 0.412;
-const RHO_S: f64 = 2650.0;
-const RHO_W: f64 = 1000.0;
-const K: f64 = 2e-4;
-const E: f64 = 1e6;
-const NU: f64 = 0.3;
-/// Depth of the pore-pressure probe, as a fraction of the layer.
-const PROBE: f64 = 0.9;
+const WIDTH: f64 = 0.2;
+const LEVEL: f64 = 0.2;
+/// The relative depths the table reads and the time factors it reads them at.
+const ZETAS: [f64; 3] = [0.25, 0.5, 0.9];
+const TIME_FACTORS: [f64; 4] = [0.05, 0.2, 0.5, 1.0];
+/// The time factor the final settlement is read at (Terzaghi's U = 0.994 there).
+const FINAL: f64 = 2.0;
 
-/// The terms of Terzaghi's series for an initial excess growing linearly with depth to 1 at the
-/// floor: (M, A_m), M = (2m + 1) pi / 2, A_m = 2 int_0^1 zeta sin(M zeta) d zeta.
-fn terms() -> impl Iterator<Item = (f64, f64)> {
-    (0..400).map(|m| {
-        let mm = (2 * m + 1) as f64 * PI / 2.0;
-        (mm, 2.0 * (mm.sin() - mm * mm.cos()) / (mm * mm))
-    })
+struct Options {
+    dxs: Vec<f64>,
+    slip: String,
+    filter: Option<u32>,
+    c0: Option<f64>,
+    backend: BackendChoice,
+    svg: Option<String>,
 }
 
-/// Terzaghi's excess pore pressure at relative depth `zeta` (0 at the drained top, 1 at the
-/// impermeable floor) at time factor `t`: sum of A_m sin(M zeta) exp(-M^2 t).
-fn terzaghi(zeta: f64, t: f64) -> f64 {
-    terms()
-        .map(|(mm, a)| a * (mm * zeta).sin() * (-mm * mm * t).exp())
-        .sum()
+fn options() -> Options {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value =
+        |flag: &str| (args.iter().position(|a| a == flag)).and_then(|k| args.get(k + 1).cloned());
+    let dxs = value("--dx").map_or(vec![0.01, 0.005, 0.0025], |s| {
+        s.split(',')
+            .map(|d| d.parse().expect("--dx takes spacings in m"))
+            .collect()
+    });
+    let backend = match value("--backend").as_deref() {
+        Some("gpu") => BackendChoice::Gpu,
+        _ => BackendChoice::Cpu,
+    };
+    Options {
+        dxs,
+        slip: value("--slip").unwrap_or_else(|| "free".into()),
+        filter: value("--filter").map(|s| s.parse().expect("--filter takes a step interval")),
+        c0: value("--c0").map(|s| {
+            s.parse()
+                .expect("--c0 takes the water's sound speed in m/s")
+        }),
+        backend,
+        svg: value("--svg"),
+    }
 }
 
-/// Terzaghi's mean excess over the layer, relative to its initial mean (1/2).
-fn terzaghi_mean(t: f64) -> f64 {
-    terms()
-        .map(|(mm, a)| a / mm * (-mm * mm * t).exp())
-        .sum::<f64>()
-        / 0.5
+/// Every dx / 2 of the layer's depth (dx / 4 to H - dx / 4) and the columns 2h clear of the
+/// side walls, every dx.
+fn lattice(dx: f64, h: f64) -> (Vec<f64>, Vec<f64>) {
+    let depths = (0..(2.0 * DEPTH / dx).round() as usize)
+        .map(|k| (k as f64 + 0.5) * dx / 2.0)
+        .collect();
+    let n = ((WIDTH - 4.0 * h) / dx).round() as usize;
+    let columns = (0..=n).map(|k| 2.0 * h + k as f64 * dx).collect();
+    (depths, columns)
 }
 
-fn run(delta: Option<f64>, filter: bool) {
-    let scene = case("submerged_layer", |v| {
-        let sand = &mut v["materials"]["sand"];
-        sand["youngs_modulus"] = serde_json::json!(E);
-        sand["poisson_ratio"] = serde_json::json!(NU);
-        sand["initial_stress"] = serde_json::json!("zero");
-        v["bodies"][0]["rectangle"]["max"][1] = serde_json::json!(DEPTH);
-        v["bodies"][1]["rectangle"]["max"][1] = serde_json::json!(WATER_TOP);
-        v["walls"][0]["tank"]["max"][1] = serde_json::json!(WATER_TOP + 0.03);
-        v["domain"]["max"][1] = serde_json::json!(WATER_TOP + 0.06);
-        if let Some(d) = delta {
-            v["materials"]["water"]["delta"] = serde_json::json!(d);
+fn run(dx: f64, o: &Options) -> Vec<Series> {
+    let scene = case("consolidation", |v| {
+        v["particle_spacing"] = serde_json::json!(dx);
+        v["walls"][0]["slip"] = serde_json::json!(o.slip);
+        if let Some(n) = o.filter {
+            v["run"]["density_filter_interval"] = serde_json::json!(n);
         }
-        if !filter {
-            v["run"]["density_filter_interval"] = serde_json::json!(0);
+        if let Some(c0) = o.c0 {
+            v["materials"]["water"]["sound_speed"] = serde_json::json!(c0);
         }
     });
-    let water = scene.first_of(WATER).unwrap();
-    let gamma_b = (1.0 - N) * (RHO_S - RHO_W) * G;
-    let m = E * (1.0 - NU) / ((1.0 + NU) * (1.0 - 2.0 * NU));
-    let (m_v, s) = (1.0 / m, N / (RHO_W * water.c0 * water.c0));
-    let b = m_v / (m_v + s);
-    let c_v = K / (RHO_W * G * (m_v + s));
-    let settlement = m_v * gamma_b * DEPTH * DEPTH / 2.0;
+    let layer = Layer::of(&scene, DEPTH).unwrap();
+    let p0 = layer.initial_floor_excess();
     println!(
-        "\ndelta = {}, Eq. (5) filter {}: m_v = {m_v:.2e}, S = {s:.2e} 1/Pa, B = {b:.3}, c_v = \
-         {c_v:.2e} m^2/s, final settlement gamma' H^2 / 2M = {settlement:.3e} m",
-        water.delta,
-        if filter { "on" } else { "off" }
+        "\ndx = {} mm, {} walls, {:?}: {} particles; m_v = {:.3e}, S = {:.3e} 1/Pa, B = {:.3}, \
+         c_v = {:.3e} m^2/s, initial excess at the floor B gamma' H = {p0:.1} Pa, final \
+         settlement {:.3e} m",
+        1000.0 * dx,
+        o.slip,
+        o.backend,
+        scene.particles.len(),
+        layer.compliance,
+        layer.storage,
+        layer.skempton_b(),
+        layer.c_v(),
+        layer.final_settlement()
     );
+    let (depths, columns) = lattice(dx, scene.h);
+    let probes: Vec<f64> = ZETAS.iter().map(|z| z * DEPTH).collect();
     println!(
-        "  {:>5} {:>6} {:>14} {:>14} {:>14} {:>14}",
-        "t s", "T", "excess Pa", "Terzaghi Pa", "settlement m", "Terzaghi m"
+        "  {:>5} {:>6} | {:^29} | {:^29} | {:>7} {:>7} | {:>9} {:>9}",
+        "T_v",
+        "t s",
+        "excess / B gamma' H at 0.25, 0.5, 0.9",
+        "Terzaghi",
+        "U",
+        "U ref",
+        "settle m",
+        "ref m"
     );
-    let mut sim = Simulation::new(scene.clone(), BackendChoice::Cpu).unwrap();
-    let point = [0.2, DEPTH * (1.0 - PROBE)];
-    let hydrostatic = RHO_W * G * (WATER_TOP - point[1]);
-    let span = [0.05, 0.35];
-    for k in 1..=15 {
-        let t = 0.1 * k as f64;
-        sim.advance_to(t).unwrap();
+    let mut sim = Simulation::new(scene.clone(), o.backend).unwrap();
+    let started = Instant::now();
+    let mut isochrones = Vec::new();
+    let mut worst = (0.0f64, 0.0f64);
+    for &tv in TIME_FACTORS.iter().chain([FINAL].iter()) {
+        let t = layer.time_at(tv);
+        sim.advance_to(t).unwrap_or_else(|e| panic!("t = {t}: {e}"));
         let ps = sim.particles().unwrap();
-        let excess =
-            probe(&scene, &ps, Select::Phase(WATER), Quantity::Pressure, point) - hydrostatic;
-        let settled = -heave(&scene, &ps, Select::Phase(SOIL), span);
-        let tf = c_v * t / (DEPTH * DEPTH);
-        let u = b * gamma_b * DEPTH * terzaghi(PROBE, tf);
-        let s_pred = settlement * (1.0 - b * terzaghi_mean(tf));
-        println!("  {t:>5.1} {tf:>6.3} {excess:>14.1} {u:>14.1} {settled:>14.3e} {s_pred:>14.3e}");
+        let at = excess_profile(&scene, &ps, DEPTH, LEVEL, &probes, &columns);
+        let profile = excess_profile(&scene, &ps, DEPTH, LEVEL, &depths, &columns);
+        let u = 1.0 - profile.iter().sum::<f64>() / profile.len() as f64 / (0.5 * p0);
+        let u_ref = 1.0 - mean_excess(tv);
+        let settled = -heave(
+            &scene,
+            &ps,
+            Select::Phase(SOIL),
+            [2.0 * scene.h, WIDTH - 2.0 * scene.h],
+        );
+        let reference: Vec<f64> = ZETAS.iter().map(|&z| excess(z, tv)).collect();
+        let fmt = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:>9.4}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let measured: Vec<f64> = at.iter().map(|a| a / p0).collect();
+        println!(
+            "  {tv:>5.2} {t:>6.3} | {} | {} | {u:>7.4} {u_ref:>7.4} | {settled:>9.3e} {:>9.3e}",
+            fmt(&measured),
+            fmt(&reference),
+            layer.settlement_since_start(t)
+        );
+        if tv < FINAL {
+            let off = (measured.iter().zip(&reference))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            worst = (worst.0.max(off), worst.1.max((u - u_ref).abs()));
+            isochrones.push(Series {
+                label: format!("T_v = {tv}"),
+                points: (depths.iter().zip(&profile))
+                    .map(|(z, e)| (e / p0, 1.0 - z / DEPTH))
+                    .collect(),
+            });
+            isochrones.push(Series {
+                label: format!("Terzaghi {tv}"),
+                points: (0..=50)
+                    .map(|k| k as f64 / 50.0)
+                    .map(|zeta| (excess(zeta, tv), 1.0 - zeta))
+                    .collect(),
+            });
+        } else {
+            let b_sf = layer.skempton_b() * layer.final_settlement();
+            println!(
+                "  settlement since the undrained start {:.4} of B gamma' H^2 / 2M (Terzaghi at \
+                 T_v = {FINAL}: {:.4})",
+                settled / b_sf,
+                layer.settlement_since_start(t) / b_sf
+            );
+        }
     }
+    println!(
+        "  largest excess error {:.2} % of B gamma' H, of U {:.2} points; {} steps in {:.0} s",
+        100.0 * worst.0,
+        100.0 * worst.1,
+        sim.steps().unwrap(),
+        started.elapsed().as_secs_f64()
+    );
+    isochrones
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let filter = !args.iter().any(|a| a == "--no-filter");
-    let deltas: Vec<f64> = (args.iter().skip_while(|a| *a != "--delta").skip(1))
-        .map_while(|a| a.parse().ok())
-        .collect();
-    if deltas.is_empty() {
-        run(None, filter);
+    let o = options();
+    let mut last = Vec::new();
+    for &dx in &o.dxs {
+        last = run(dx, &o);
     }
-    for d in deltas {
-        run(Some(d), filter);
+    if let Some(dir) = &o.svg {
+        let dx = o.dxs.last().unwrap();
+        let doc = svg(
+            &format!(
+                "Consolidation at dx = {} mm: the run's isochrones and Terzaghi's",
+                1000.0 * dx
+            ),
+            "excess / B gamma' H",
+            "height / H (1: the drained top)",
+            &last,
+            [Scale::Linear, Scale::Linear],
+        );
+        std::fs::create_dir_all(dir).unwrap();
+        let path = format!("{dir}/consolidation_isochrones.svg");
+        std::fs::write(&path, doc).unwrap();
+        println!("wrote {path}");
     }
 }

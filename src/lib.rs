@@ -27,6 +27,7 @@ pub mod backend;
 #[doc(hidden)]
 pub mod buffers;
 pub mod case;
+pub mod consolidation;
 pub mod contour;
 #[doc(hidden)]
 pub mod cpu;

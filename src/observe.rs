@@ -366,21 +366,25 @@ pub fn darcy_flux(
 pub fn gradient(scene: &Scene, particles: &[Particle], [y0, y1]: [f64; 2], span: [f64; 2]) -> f64 {
     let gamma = scene.first_of(WATER).map_or(f64::NAN, |w| w.rho0)
         * scene.gravity[0].hypot(scene.gravity[1]);
-    let head = |y: f64| {
-        let stations: Vec<f64> = stations(scene, span)
-            .map(|x| {
-                probe(
-                    scene,
-                    particles,
-                    Select::Phase(WATER),
-                    Quantity::Pressure,
-                    [x, y],
-                )
-            })
-            .collect();
-        stations.iter().sum::<f64>() / stations.len() as f64 / gamma + y
-    };
+    let xs: Vec<f64> = stations(scene, span).collect();
+    let head = |y: f64| water_pressure_across(scene, particles, &xs, y) / gamma + y;
     (head(y0) - head(y1)) / (y1 - y0)
+}
+
+/// The water's pressure (every water) probed at each of `xs` at height `y`, averaged, Pa.
+pub fn water_pressure_across(scene: &Scene, particles: &[Particle], xs: &[f64], y: f64) -> f64 {
+    let sum: f64 = (xs.iter())
+        .map(|&x| {
+            probe(
+                scene,
+                particles,
+                Select::Phase(WATER),
+                Quantity::Pressure,
+                [x, y],
+            )
+        })
+        .sum();
+    sum / xs.len() as f64
 }
 
 /// Mean rise of a material's surface across `span` since t = 0 (the scene's initial

@@ -239,7 +239,6 @@ fn bodies(
                  `initial_stress`",
             );
         }
-        let stiffness = mat.rho0 * mat.c0 * mat.c0 / 7.0;
         // The weight the skeleton carries: a saturated soil in a scene with water is taken as
         // submerged, its effective stress from the buoyant density (1 - n) (rho_s - rho_w);
         // where no water shares its site (above a water table) `dry_above` adds the rest.
@@ -286,6 +285,22 @@ fn bodies(
                 );
             }
         };
+        let undrained_b = match &mat.soil {
+            Some(m) if m.initial_stress == InitialStress::Undrained => match (m.seepage, water) {
+                (Some(s), Some(w)) => {
+                    let m_v = 1.0 / m.constrained_modulus();
+                    Some(m_v / (m_v + s.porosity / (w.rho0 * w.c0 * w.c0)))
+                }
+                _ => {
+                    return fail(
+                        format!("materials.{}.initial_stress", mat.name),
+                        "`undrained` needs a saturated soil (its porosity, hydraulic \
+                             conductivity and grain density) and water in the scene",
+                    );
+                }
+            },
+            _ => None,
+        };
         let before = out.len();
         let layers = match &mat.soil {
             Some(m) if m.seepage.is_some() => Layers::Solid,
@@ -300,7 +315,9 @@ fn bodies(
             if let Some(soil) = &mat.soil {
                 let depth = top - pos[1];
                 let syy = match soil.initial_stress {
-                    InitialStress::Geostatic => -weight_density * (-case.gravity[1]) * depth,
+                    InitialStress::Geostatic | InitialStress::Undrained => {
+                        -weight_density * (-case.gravity[1]) * depth
+                    }
                     InitialStress::Zero => 0.0,
                 };
                 own_syy = syy;
@@ -310,7 +327,7 @@ fn bodies(
             } else if body.hydrostatic {
                 let p_static = (column_density * (-case.gravity[1]) * (level - pos[1])).max(0.0);
                 p += p_static;
-                rho = mat.rho0 * (p_static / stiffness + 1.0).max(1e-6).powf(1.0 / 7.0);
+                rho = tait_density(mat, p_static);
             }
             let particle = Particle {
                 pos: [pos[0] as f32, pos[1] as f32],
@@ -321,7 +338,7 @@ fn bodies(
                 tag: mat.tag(),
             };
             if let Some(model) = &mat.soil {
-                let geostatic = model.initial_stress == InitialStress::Geostatic;
+                let geostatic = model.initial_stress != InitialStress::Zero;
                 weights.push(Weight {
                     particle: out.len(),
                     stress: stresses.len(),
@@ -330,6 +347,7 @@ fn bodies(
                     per_area: weight_density * dx,
                     lost_to_buoyancy: (mat.rho0 - weight_density) * dx,
                     below: geostatic.then_some((top, model.k0)),
+                    undrained: undrained_b,
                 });
             }
             out.push(particle);
@@ -346,7 +364,56 @@ fn bodies(
     }
     overburden(&weights, dx, -case.gravity[1], out, &mut stresses);
     dry_above(&weights, dx, -case.gravity[1], out, &mut stresses);
+    if let Some(water) = materials.iter().find(|m| m.kind == MaterialKind::Water) {
+        undrained(&weights, dx, water, background, out, &mut stresses);
+    }
     Ok(stresses)
+}
+
+/// The density of `water` at `p_static` above its background pressure (Tait's equation, the
+/// exponent 7, inverted).
+fn tait_density(water: &Material, p_static: f64) -> f64 {
+    let stiffness = water.rho0 * water.c0 * water.c0 / 7.0;
+    water.rho0 * (p_static / stiffness + 1.0).max(1e-6).powf(1.0 / 7.0)
+}
+
+/// Terzaghi's undrained start: each undrained soil particle on a site its pore water shares
+/// keeps (1 - B) of its geostatic stress (and pressure), and the water there takes the rest,
+/// -B sigma_yy, on top of its pressure, its density following. Dry sites keep theirs.
+fn undrained(
+    weights: &[Weight],
+    dx: f64,
+    water: &Material,
+    background: f64,
+    particles: &mut [Particle],
+    stresses: &mut [[f32; 4]],
+) {
+    if weights.iter().all(|w| w.undrained.is_none()) {
+        return;
+    }
+    let mut pore_water: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (i, p) in particles.iter().enumerate() {
+        if p.phase() == crate::state::WATER {
+            pore_water
+                .entry(site(p.pos.map(f64::from), dx))
+                .or_default()
+                .push(i);
+        }
+    }
+    for w in weights {
+        let (Some(b), Some(sharing)) = (w.undrained, pore_water.get(&site(w.pos, dx))) else {
+            continue;
+        };
+        let stress = &mut stresses[w.stress];
+        let excess = -b * stress[1] as f64;
+        *stress = stress.map(|s| ((1.0 - b) * s as f64) as f32);
+        particles[w.particle].p = ((1.0 - b) * particles[w.particle].p as f64) as f32;
+        for &i in sharing {
+            let p = particles[i].p as f64 + excess;
+            particles[i].p = p as f32;
+            particles[i].rho = tait_density(water, p - background) as f32;
+        }
+    }
 }
 
 /// The lattice site (i, j) of a position: sites lie at (i + 1/2) dx, so the floor is i whatever
@@ -370,6 +437,8 @@ struct Weight {
     lost_to_buoyancy: f64,
     /// A geostatic particle's body's top and K0.
     below: Option<(f64, f64)>,
+    /// An undrained particle's Skempton B.
+    undrained: Option<f64>,
 }
 
 /// Adds to each geostatic soil particle the weight of the soil above its body's top in its

@@ -106,6 +106,12 @@ pub enum InitialStress {
     Geostatic,
     /// Stress-free.
     Zero,
+    /// Terzaghi's start: the geostatic state with the buoyant weight taken undrained. On each
+    /// site its pore water shares, the skeleton carries (1 - B) of the geostatic stress and the
+    /// pore water the rest, B times the geostatic sigma'_yy, above its hydrostatic pressure;
+    /// B = m_v / (m_v + n / (rho_w c0^2)) (Skempton's B of the skeleton's compliance
+    /// m_v = 1 / (K + 4G/3) beside the weakly compressible water's storage).
+    Undrained,
 }
 
 fn kind_name(kind: MaterialKind) -> &'static str {
