@@ -127,7 +127,7 @@ fn run(dx: f64, o: &Options) -> Vec<Series> {
         let ps = sim.particles().unwrap();
         let at = excess_profile(&scene, &ps, DEPTH, LEVEL, &probes, &columns);
         let profile = excess_profile(&scene, &ps, DEPTH, LEVEL, &depths, &columns);
-        let u = 1.0 - profile.iter().sum::<f64>() / profile.len() as f64 / (0.5 * p0);
+        let u = layer.degree_of_consolidation(&profile);
         let u_ref = 1.0 - mean_excess(tv);
         let settled = -heave(
             &scene,

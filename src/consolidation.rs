@@ -13,7 +13,7 @@
 use std::f64::consts::PI;
 
 use crate::case::Scene;
-use crate::observe::water_pressure_across;
+use crate::observe::{water_pressure_across, water_unit_weight};
 use crate::state::{Particle, SOIL, WATER};
 
 /// Terms of the series kept: the smallest time factor read (1e-4) leaves exp(-M^2 T) of the
@@ -108,9 +108,11 @@ impl Layer {
         self.skempton_b() * self.buoyant_weight * self.depth
     }
 
-    /// Terzaghi's excess pore pressure at depth `z` below the layer's surface at time `t`, Pa.
-    pub fn excess_at(&self, z: f64, t: f64) -> f64 {
-        self.initial_floor_excess() * excess(z / self.depth, self.time_factor(t))
+    /// The average degree of consolidation a run's excess `profile` (Pa, sampled evenly over
+    /// the depth) shows: 1 - its mean over the initial mean, B gamma' H / 2.
+    pub fn degree_of_consolidation(&self, profile: &[f64]) -> f64 {
+        let mean = profile.iter().sum::<f64>() / profile.len() as f64;
+        1.0 - mean / (0.5 * self.initial_floor_excess())
     }
 
     /// The final settlement gamma' H^2 / 2M, m.
@@ -137,8 +139,7 @@ pub fn excess_profile(
     depths: &[f64],
     columns: &[f64],
 ) -> Vec<f64> {
-    let rho_g = scene.first_of(WATER).map_or(f64::NAN, |w| w.rho0)
-        * scene.gravity[0].hypot(scene.gravity[1]);
+    let rho_g = water_unit_weight(scene);
     depths
         .iter()
         .map(|&z| {
@@ -181,5 +182,10 @@ mod tests {
         assert!((layer.time_at(layer.time_factor(0.3)) - 0.3).abs() < 1e-12);
         assert!((layer.settlement_since_start(1e3) - layer.final_settlement()).abs() < 1e-12);
         assert!(layer.settlement_since_start(0.0).abs() < 1e-6 * layer.final_settlement());
+        // The initial excess sampled at the middles of 40 equal slices: nothing drained yet.
+        let start: Vec<f64> = (0..40)
+            .map(|k| layer.initial_floor_excess() * (k as f64 + 0.5) / 40.0)
+            .collect();
+        assert!(layer.degree_of_consolidation(&start).abs() < 1e-12);
     }
 }

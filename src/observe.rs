@@ -364,11 +364,15 @@ pub fn darcy_flux(
 /// pressures (every water): (h(y0) - h(y1)) / (y1 - y0), h = p / (rho_w |g|) + y, positive for
 /// upward flow (NaN where a line has no water near).
 pub fn gradient(scene: &Scene, particles: &[Particle], [y0, y1]: [f64; 2], span: [f64; 2]) -> f64 {
-    let gamma = scene.first_of(WATER).map_or(f64::NAN, |w| w.rho0)
-        * scene.gravity[0].hypot(scene.gravity[1]);
+    let gamma = water_unit_weight(scene);
     let xs: Vec<f64> = stations(scene, span).collect();
     let head = |y: f64| water_pressure_across(scene, particles, &xs, y) / gamma + y;
     (head(y0) - head(y1)) / (y1 - y0)
+}
+
+/// rho_w |g| of the scene's first water, N/m^3 (NaN without water).
+pub fn water_unit_weight(scene: &Scene) -> f64 {
+    scene.first_of(WATER).map_or(f64::NAN, |w| w.rho0) * scene.gravity[0].hypot(scene.gravity[1])
 }
 
 /// The water's pressure (every water) probed at each of `xs` at height `y`, averaged, Pa.

@@ -152,7 +152,7 @@ fn the_excess_drains_as_terzaghi_s_series() {
         }
         let at = excess_profile(&scene, &ps, DEPTH, LEVEL, &depths, &columns);
         let all = excess_profile(&scene, &ps, DEPTH, LEVEL, &profile, &columns);
-        let u = 1.0 - all.iter().sum::<f64>() / all.len() as f64 / (0.5 * p0);
+        let u = layer.degree_of_consolidation(&all);
         let u_ref = 1.0 - mean_excess(tv);
         let reference: Vec<f64> = zetas.iter().map(|&z| excess(z, tv)).collect();
         eprintln!(
