@@ -522,10 +522,11 @@ fn darcy_column_carries_k_i_on_a_linear_pore_pressure() {
 }
 
 /// VALIDATION.md section 4, the quick condition: `cases/quick_condition.json` raises the head in
-/// steps to 1.10 i_cr. While the sand's gradient is below 0.95 i_cr its surface rises less than
-/// 0.02 dx (an elastic swell of a few microns); it first rises 0.02 dx at a gradient within 5 %
-/// of i_cr and goes on rising, past 0.05 dx by the end (0.9 s), while the fluidised sand carries
-/// i_cr within 5 %.
+/// steps to 1.10 i_cr. Until the sand's gradient first reaches 0.95 i_cr its surface rises less
+/// than 0.02 dx (an elastic swell of a few microns; past the onset the fluidised bed's gradient
+/// may dip below 0.95 again, which is the last check's); it first rises 0.02 dx at a gradient
+/// within 5 % of i_cr and goes on rising, past 0.05 dx by the end (0.9 s), while the fluidised
+/// sand carries i_cr within 5 %.
 #[test]
 fn quick_condition_heaves_at_the_critical_gradient() {
     let scene = common::case_with("quick_condition", |_| {});
@@ -537,6 +538,7 @@ fn quick_condition_heaves_at_the_critical_gradient() {
     for backend in common::validation_backends() {
         let mut sim = Simulation::new(scene.clone(), backend).unwrap();
         let (mut onset, mut below, mut last) = (None, 0.0f64, (0.0, 0.0));
+        let mut rising = true;
         for k in 1..=90 {
             let t = 0.01 * k as f64;
             sim.advance_to(t)
@@ -544,7 +546,8 @@ fn quick_condition_heaves_at_the_critical_gradient() {
             let state = sim.snapshot().unwrap();
             let i = observed(&scene, &state, sim.time(), "gradient").unwrap() / i_cr;
             let heave = observed(&scene, &state, sim.time(), "heave").unwrap();
-            if i < 0.95 {
+            rising &= i < 0.95;
+            if rising {
                 below = below.max(heave);
             }
             if onset.is_none() && heave >= threshold {
@@ -554,14 +557,14 @@ fn quick_condition_heaves_at_the_critical_gradient() {
         }
         let (i_end, heave_end) = last;
         eprintln!(
-            "{backend:?}: heave below 0.95 i_cr at most {:.4} dx; onset (0.02 dx) at {onset:?} \
+            "{backend:?}: heave before 0.95 i_cr at most {:.4} dx; onset (0.02 dx) at {onset:?} \
              (t, i / i_cr); at 0.9 s heave {:.3} dx, gradient {i_end:.3} i_cr",
             below / scene.dx,
             heave_end / scene.dx
         );
         assert!(
             below < threshold,
-            "{backend:?}: heave {below} below 0.95 i_cr"
+            "{backend:?}: heave {below} before 0.95 i_cr"
         );
         let (_, i_onset) = onset.unwrap_or_else(|| panic!("{backend:?}: no heave"));
         assert!(
