@@ -211,6 +211,16 @@ fn check_report(s: &sph3::Scene) -> String {
             s.surface_tension, s.background_pressure
         );
     }
+    let step = s.start_step();
+    let _ = writeln!(
+        out,
+        "  step at rest: {:.3e} s, set by {} ({}); about {:.3e} steps to t = {} s",
+        step.dt,
+        step.limit,
+        step.field,
+        s.run.end_time / step.dt,
+        s.run.end_time
+    );
     let needs = sph3::memory::needs(s);
     let _ = writeln!(
         out,

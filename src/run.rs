@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::case::Scene;
+use crate::case::{MAX_STEPS, Scene};
 use crate::error::{Error, Result};
 use crate::output::render;
 use crate::output::{ObservablesCsv, Summary, vtu, write_summary};
@@ -86,6 +86,10 @@ struct Watch {
     checks: u64,
     /// Particles removed at the last check (they left through an open side).
     removed: u32,
+    /// The fastest particle at the last check, m/s.
+    max_speed: f64,
+    /// Time and step of the last check, from which the next projects the steps to the end.
+    last: (f64, u64),
 }
 
 impl Watch {
@@ -103,7 +107,47 @@ impl Watch {
             good_t: 0.0,
             checks: 0,
             removed: 0,
+            max_speed: 0.0,
+            last: (0.0, 0),
         }
+    }
+
+    /// A failure when the steps since the last call, carried on to `end`, would pass
+    /// `MAX_STEPS`, naming the limit that set the step: the fastest particle's speed, or an
+    /// acceleration (0.25 sqrt(h / |a|) below half the speed's limit).
+    fn budget(&mut self, scene: &Scene, t: f64, steps: u64, end: f64) -> Option<Failure> {
+        let (t0, s0) = std::mem::replace(&mut self.last, (t, steps));
+        if steps <= s0 || t <= t0 {
+            return None;
+        }
+        let dt = (t - t0) / (steps - s0) as f64;
+        let more = (end - t) / dt;
+        if steps as f64 + more <= MAX_STEPS {
+            return None;
+        }
+        let c0 = (scene.materials.iter())
+            .filter(|m| scene.has_material(m.id))
+            .map(|m| m.c0)
+            .fold(0.0, f64::max);
+        let by_speed = scene.run.cfl * scene.h / (c0 + self.max_speed);
+        let cause = if dt < 0.5 * by_speed {
+            let a = scene.h / (16.0 * dt * dt);
+            format!("an acceleration of about {a:.2e} m/s^2 (0.25 sqrt(h / |a|))")
+        } else {
+            format!(
+                "the fastest particle, {:.3e} m/s (cfl h / (c0 + |v|))",
+                self.max_speed
+            )
+        };
+        Some(Failure {
+            what: format!(
+                "the step fell to {dt:.3e} s by t = {t:.6} s (step {steps}), set by {cause}: \
+                 {more:.2e} more steps to t = {end} s, past the limit of {MAX_STEPS:e}"
+            ),
+            advice: "a run that cannot finish is stopped; look at what drives that particle \
+                     (a force or a material's stiffness)",
+            unstable: true,
+        })
     }
 
     /// `Err` naming the step, time, particle and quantity when the state went bad.
@@ -137,6 +181,7 @@ impl Watch {
                 "particle {i} ({material}) has a {what}{through_wall} at t = {t:.6} s (step {step})"
             ))));
         }
+        self.max_speed = h.max_speed as f64;
         let e = h.energy as f64;
         let e0 = *self.e0.get_or_insert(e);
         // A NaN energy fails too.
@@ -211,6 +256,28 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             field: "end_time".into(),
             message: format!("must be a positive number, got {end}"),
         });
+    }
+    let override_error = |field: String, message: String| Error::Case {
+        path: "--end-time".into(),
+        field,
+        message,
+    };
+    if opts.end_time.is_some() {
+        scene
+            .steps_to(end)
+            .map_err(|(field, message)| override_error(field, message))?;
+        let run = &scene.run;
+        let outputs = end / run.output_interval.min(run.frame_interval);
+        if outputs > crate::case::OUTPUTS_MAX {
+            return Err(override_error(
+                "end_time".into(),
+                format!(
+                    "{end} s would write {outputs:.2e} rows or frames at the case's intervals, \
+                     past the limit of {:e}",
+                    crate::case::OUTPUTS_MAX
+                ),
+            ));
+        }
     }
     let fields = (opts.render.iter())
         .map(|name| render::field(&scene, name))
@@ -328,6 +395,10 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         if let Err(what) = watch.check(&mut sim)? {
             return Err(watch.fail(&mut sim, dir, what));
         }
+        let (now, steps) = (sim.time(), sim.steps()?);
+        if let Some(what) = watch.budget(sim.scene(), now, steps, end) {
+            return Err(watch.fail(&mut sim, dir, what));
+        }
         record(&mut sim, &mut csv, &mut frames, obs, frame)?;
         if opts.progress && (last_report.elapsed().as_secs_f64() > 2.0 || t >= end) {
             last_report = Instant::now();
@@ -373,7 +444,26 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
 
 #[cfg(test)]
 mod tests {
-    use super::events;
+    use super::{Watch, events};
+
+    /// A run whose step falls so far that the steps to its end pass the limit is stopped,
+    /// naming what sets the step; one whose step holds is not.
+    #[test]
+    fn a_collapsed_step_stops_the_run() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/hydrostatic.json");
+        let scene = crate::case::load_scene(path).unwrap();
+        let mut watch = Watch::new(&scene);
+        // 1000 steps of 1e-4 s: 10,000 more to 1.1 s.
+        assert!(watch.budget(&scene, 0.1, 1000, 1.1).is_none());
+        // Then 1000 steps of 1e-9 s: 1e10 more to 10 s.
+        let failure = watch.budget(&scene, 0.1 + 1e-6, 2000, 10.0).unwrap();
+        assert!(failure.unstable);
+        assert!(
+            failure.what.contains("1.000e-9 s") && failure.what.contains("an acceleration"),
+            "{}",
+            failure.what
+        );
+    }
 
     #[test]
     fn events_cover_both_intervals_and_end() {

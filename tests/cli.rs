@@ -327,7 +327,11 @@ fn bad_saturated_soil_parameters_are_named_with_their_values() {
     let msg = sand("hydraulic_conductivity", serde_json::json!(0.0));
     assert_mentions(
         &msg,
-        &["materials.sand.hydraulic_conductivity", "positive", "0"],
+        &[
+            "materials.sand.hydraulic_conductivity",
+            "between 1e-15 and 100",
+            "0",
+        ],
     );
     let msg = sand("grain_density", serde_json::json!(-2650.0));
     assert_mentions(&msg, &["materials.sand.grain_density", "-2650"]);

@@ -3,7 +3,7 @@
 
 use serde::Deserialize;
 
-use super::checks::{Check, check_inside, check_rect, fail, positive, shape_region};
+use super::checks::{Check, GRAVITY_MAX, check_inside, check_rect, fail, positive, shape_region};
 use super::geometry::Region;
 use super::schema::{CaseFile, Circle, Rect};
 
@@ -48,6 +48,16 @@ pub(super) fn spacing(case: &CaseFile) -> Check<(f64, f64)> {
     let h = ratio * dx;
     if case.gravity.iter().any(|g| !g.is_finite()) {
         return fail("gravity", format!("must be finite, got {:?}", case.gravity));
+    }
+    let g = case.gravity[0].hypot(case.gravity[1]);
+    if g > GRAVITY_MAX {
+        return fail(
+            "gravity",
+            format!(
+                "{:?} is {g:e} m/s^2: at most {GRAVITY_MAX:e} m/s^2 (1000 g)",
+                case.gravity
+            ),
+        );
     }
     let extent =
         (case.domain.max[0] - case.domain.min[0]).max(case.domain.max[1] - case.domain.min[1]);

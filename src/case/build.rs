@@ -4,7 +4,7 @@
 //! `state::GROUP_ORDER`) so that every material, every phase and the fluids together are one
 //! contiguous range, and the soil's initial records.
 
-use super::checks::{Check, fail};
+use super::checks::{Check, fail, number};
 use super::geometry::{FaceSite, Lattice, Region, Taken};
 use super::materials::id_of;
 use super::scene::Material;
@@ -269,6 +269,21 @@ fn bodies(
             Some(l) => l,
             None => top,
         };
+        // Past rho0 c0^2 at its base the weakly compressible fluid would be a third denser
+        // than rho0 (Tait): no longer the fluid the case describes.
+        let base = column_density * case.gravity[1].abs() * (level - region.bounds().0[1]);
+        let stiffness = mat.rho0 * mat.c0 * mat.c0;
+        if body.hydrostatic && mat.soil.is_none() && base > stiffness {
+            return fail(
+                format!("{field}.level"),
+                format!(
+                    "puts {} Pa on its base, past the {} Pa (rho0 c0^2) its weakly \
+                     compressible fluid carries: lower the level or raise the sound speed",
+                    number(base),
+                    number(stiffness)
+                ),
+            );
+        }
         let share = match body.share {
             None => 1.0,
             Some(_) if mat.soil.is_some() => {

@@ -18,6 +18,58 @@ pub(super) fn positive(field: &str, v: f64) -> Check<f64> {
     }
 }
 
+/// Physically meaningful bounds of a case's magnitudes. Past them a value is a typo or a unit
+/// slip, and the run it sets up would not finish (a step of 1e-17 s, or an overflow at the
+/// first step).
+/// |g|: a geotechnical centrifuge's 1000 g.
+pub(super) const GRAVITY_MAX: f64 = 1e4;
+/// A density (a fluid's, a grain's), kg/m^3: a rarefied gas to ten times osmium.
+pub(super) const DENSITY: [f64; 2] = [1e-3, 1e5];
+/// A fluid's sound speed, m/s: 70 times water's.
+pub(super) const SOUND_SPEED_MAX: f64 = 1e5;
+/// An elastic modulus, Pa: from a slurry's to ten times diamond's.
+pub(super) const MODULUS: [f64; 2] = [1.0, 1e13];
+/// A hydraulic conductivity, m/s: a clay's 1e-11 with margin to an open gravel's.
+pub(super) const CONDUCTIVITY: [f64; 2] = [1e-15, 1e2];
+/// A dynamic viscosity, Pa s: a thick bitumen's.
+pub(super) const VISCOSITY_MAX: f64 = 1e6;
+/// A surface tension coefficient, N/m: two thousand times mercury's, room for benchmarks in
+/// scaled units (Hysing's bubble: 24.5).
+pub(super) const TENSION_MAX: f64 = 1e3;
+/// Rows of observables.csv (and frames) a run may ask for.
+pub const OUTPUTS_MAX: f64 = 1e6;
+
+/// `v` within `[lo, hi]` (`unit`), the bounds above.
+pub(super) fn within(field: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Check<f64> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        fail(
+            field,
+            format!(
+                "must lie between {} and {} {unit}, got {}",
+                number(lo),
+                number(hi),
+                number(v)
+            ),
+        )
+    }
+}
+
+/// `v` as a case gives it, in exponent form where the digits would run long.
+pub(super) fn number(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e6).contains(&v.abs()) || !v.is_finite() {
+        return format!("{v}");
+    }
+    let text = format!("{v:.4e}");
+    let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+    let mantissa = match mantissa.contains('.') {
+        true => mantissa.trim_end_matches('0').trim_end_matches('.'),
+        false => mantissa,
+    };
+    format!("{mantissa}e{exponent}")
+}
+
 pub(super) fn check_rect(field: &str, r: &Rect) -> Check<()> {
     for k in 0..2 {
         if !(r.min[k].is_finite() && r.max[k].is_finite()) {

@@ -2,7 +2,7 @@
 
 use serde::Deserialize;
 
-use super::checks::{Check, fail, positive};
+use super::checks::{Check, OUTPUTS_MAX, fail, number, positive};
 use super::scene::RunControls;
 
 /// Run controls.
@@ -54,14 +54,22 @@ pub(super) fn run_controls(r: &RunSpec) -> Check<RunControls> {
             ),
         );
     }
-    let output_interval = match r.output_interval {
-        Some(v) => positive("run.output_interval", v)?,
-        None => end_time / 100.0,
+    // Each interval is a row or a frame to write: a million of them is past any use.
+    let interval = |field: &str, v: Option<f64>, default: f64| match v {
+        Some(v) if positive(field, v)? < end_time / OUTPUTS_MAX => fail(
+            field,
+            format!(
+                "{} s would write {} outputs to run.end_time {} s: at most {OUTPUTS_MAX:e}",
+                number(v),
+                number(end_time / v),
+                number(end_time)
+            ),
+        ),
+        Some(v) => Ok(v),
+        None => Ok(end_time / default),
     };
-    let frame_interval = match r.frame_interval {
-        Some(v) => positive("run.frame_interval", v)?,
-        None => end_time / 20.0,
-    };
+    let output_interval = interval("run.output_interval", r.output_interval, 100.0)?;
+    let frame_interval = interval("run.frame_interval", r.frame_interval, 20.0)?;
     Ok(RunControls {
         end_time,
         cfl: r.cfl,

@@ -126,6 +126,7 @@ fn scene(case: CaseFile, progress: &mut dyn FnMut(SetUp)) -> Check<Scene> {
         run,
         observers,
     };
+    scene.steps_to(scene.run.end_time)?;
     // The pore fluid fills n of its sites' volume: its mass and the pore records.
     if scene.drag() {
         let params = crate::params::params_for(&scene);

@@ -4,7 +4,10 @@
 
 use serde::Deserialize;
 
-use super::checks::{Check, fail, positive};
+use super::checks::{
+    CONDUCTIVITY, Check, DENSITY, MODULUS, SOUND_SPEED_MAX, TENSION_MAX, VISCOSITY_MAX, fail,
+    number, positive, within,
+};
 use super::geometry::Region;
 use super::scene::{Material, Seepage, SoilModel};
 use super::schema::CaseFile;
@@ -184,16 +187,16 @@ fn seepage(field: &str, spec: &MaterialSpec) -> Check<Option<Seepage>> {
             format!("must lie in (0, 1), got {n}"),
         );
     }
-    if !(k.is_finite() && k > 0.0) {
-        return fail(
-            format!("{field}.hydraulic_conductivity"),
-            format!("must be a positive conductivity in m/s, got {k}"),
-        );
-    }
+    let k = within(
+        &format!("{field}.hydraulic_conductivity"),
+        k,
+        CONDUCTIVITY,
+        "m/s",
+    )?;
     Ok(Some(Seepage {
         porosity: n,
         conductivity: k,
-        grain_density: positive(&format!("{field}.grain_density"), rho_s)?,
+        grain_density: within(&format!("{field}.grain_density"), rho_s, DENSITY, "kg/m^3")?,
         law: spec.conductivity_law.unwrap_or_default(),
     }))
 }
@@ -213,7 +216,7 @@ fn density(field: &str, spec: &MaterialSpec, soil: Option<&SoilModel>) -> Check<
             ),
         ),
         (_, Some(dry)) => Ok(dry),
-        (Some(rho), None) => positive(&format!("{field}.density"), rho),
+        (Some(rho), None) => within(&format!("{field}.density"), rho, DENSITY, "kg/m^3"),
         (None, None) => fail(
             format!("{field}.density"),
             "missing: give the material's density in kg/m^3",
@@ -232,11 +235,8 @@ fn soil_model(field: &str, spec: &MaterialSpec) -> Check<SoilModel> {
     }
     let modulus = |name: &str, v: Option<f64>| -> Check<Option<f64>> {
         match v {
-            Some(v) if !(v.is_finite() && v > 0.0) => fail(
-                format!("{field}.{name}"),
-                format!("must be a positive modulus in Pa, got {v}"),
-            ),
-            v => Ok(v),
+            Some(v) => within(&format!("{field}.{name}"), v, MODULUS, "Pa").map(Some),
+            None => Ok(None),
         }
     };
     let e = modulus("youngs_modulus", spec.youngs_modulus)?;
@@ -388,7 +388,15 @@ pub(super) fn materials(case: &CaseFile, body_regions: &[Region]) -> Check<Vec<M
                 );
             }
             (Some(m), None) => (m.constrained_modulus() / rho0).sqrt(),
-            (None, Some(c)) => positive(&format!("{field}.sound_speed"), c)?,
+            (None, Some(c)) => {
+                let c = positive(&format!("{field}.sound_speed"), c)?;
+                within(
+                    &format!("{field}.sound_speed"),
+                    c,
+                    [0.0, SOUND_SPEED_MAX],
+                    "m/s",
+                )?
+            }
             (None, None) => {
                 let c = 10.0 * (2.0 * g * tallest).sqrt().max(fastest);
                 // Air takes its default from the water's (below), where the case has water.
@@ -420,10 +428,13 @@ pub(super) fn materials(case: &CaseFile, body_regions: &[Region]) -> Check<Vec<M
             MaterialKind::Water => 1.0e-3,
             MaterialKind::Air => 1.8e-5,
         });
-        if !(viscosity.is_finite() && viscosity >= 0.0) {
+        if !(viscosity.is_finite() && (0.0..=VISCOSITY_MAX).contains(&viscosity)) {
             return fail(
                 format!("{field}.viscosity"),
-                format!("must be a non-negative dynamic viscosity in Pa s, got {viscosity}"),
+                format!(
+                    "must be a dynamic viscosity between 0 and {VISCOSITY_MAX:e} Pa s, got {}",
+                    number(viscosity)
+                ),
             );
         }
         let delta = spec.delta.unwrap_or(if soil.is_some() { 0.0 } else { 0.1 });
@@ -573,12 +584,12 @@ pub(super) fn surface_tension(case: &CaseFile, materials: &[Material]) -> Check<
             );
         }
         let c = spec.coefficient;
-        if !(c.is_finite() && c >= 0.0) {
-            return fail(
-                format!("{field}.coefficient"),
-                format!("must be a coefficient of at least 0 N/m, got {c}"),
-            );
-        }
+        let c = within(
+            &format!("{field}.coefficient"),
+            c,
+            [0.0, TENSION_MAX],
+            "N/m",
+        )?;
         sigma = Some(c);
     }
     Ok(sigma.unwrap_or(0.0))

@@ -6,6 +6,7 @@
 //! malformed value, validation the field and the value it rejects.
 
 mod bodies;
+mod budget;
 mod build;
 mod checks;
 mod controls;
@@ -18,6 +19,8 @@ pub mod scene;
 pub mod schema;
 mod walls;
 
+pub use budget::{MAX_STEPS, StartStep};
+pub use checks::OUTPUTS_MAX;
 pub use load::{SetUp, load_scene, load_scene_with, parse_scene, parse_scene_with};
 pub use scene::{Material, Observer, Quantity, RunControls, Scene, Seepage, SoilModel};
 pub use schema::{ConductivityLaw, InitialStress, KernelKind, Leaving, MaterialKind, Rect, Slip};

@@ -362,7 +362,7 @@ impl Observer {
 /// Laplacian viscosity, since the central pair force damps the velocity along a pair at up to
 /// twice its rate (a Taylor-Green cell at nu = 1 gained energy at 0.125 and decays at 0.0625:
 /// `tests/viscosity.rs`).
-const VISCOUS_DT: f64 = 0.0625;
+pub(super) const VISCOUS_DT: f64 = 0.0625;
 
 /// How close to a head schedule's breakpoint a time counts as past it, s: a sum of output
 /// intervals falls short of a breakpoint by rounding.
