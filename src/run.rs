@@ -263,9 +263,9 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         message,
     };
     if opts.end_time.is_some() {
-        scene
-            .steps_to(end)
-            .map_err(|(field, message)| override_error(field, message))?;
+        scene.steps_to(end).map_err(|(field, message)| {
+            override_error("end_time".into(), format!("{field} {message}"))
+        })?;
         let run = &scene.run;
         let outputs = end / run.output_interval.min(run.frame_interval);
         if outputs > crate::case::OUTPUTS_MAX {

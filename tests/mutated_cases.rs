@@ -200,3 +200,22 @@ fn meaningless_magnitudes_are_refused_with_their_field() {
         }
     }
 }
+
+/// An `--end-time` past the step budget, or past a million outputs at the case's intervals,
+/// is refused before the run starts, naming `end_time`.
+#[test]
+fn an_end_time_that_cannot_finish_is_refused() {
+    let scene = common::case_with("dam_break", |_| {});
+    let out = std::env::temp_dir().join("sph3_end_time_refused");
+    for (end, says) in [(1e30, "past the limit of 1e9"), (5000.0, "rows or frames")] {
+        let mut opts = sph3::run::RunOptions::new(BackendChoice::Cpu, &out);
+        opts.end_time = Some(end);
+        match sph3::run::run_case(scene.clone(), &opts) {
+            Err(Error::Case { field, message, .. }) => {
+                assert_eq!(field, "end_time", "{message}");
+                assert!(message.contains(says), "{message}");
+            }
+            other => panic!("--end-time {end} accepted: {:?}", other.map(|s| s.steps)),
+        }
+    }
+}

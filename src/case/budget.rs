@@ -2,7 +2,7 @@
 //! steps to its end pass [`MAX_STEPS`]: a magnitude that collapses the step is refused with the
 //! field that sets it, not left to crawl.
 
-use super::checks::{Check, fail};
+use super::checks::{Check, fail, number};
 use super::scene::{Scene, VISCOUS_DT};
 use crate::state::SOIL;
 
@@ -85,9 +85,11 @@ impl Scene {
             return fail(
                 step.field,
                 format!(
-                    "sets a step of {:.3e} s ({}): the {end} s to the end would take {steps:.2e} \
+                    "sets a step of {:.3e} s ({}): the {} s to the end would take {steps:.2e} \
                      steps, past the limit of {MAX_STEPS:e}",
-                    step.dt, step.limit
+                    step.dt,
+                    step.limit,
+                    number(end)
                 ),
             );
         }
