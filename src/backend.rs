@@ -1,6 +1,7 @@
 //! The interface both backends (GPU and CPU reference) offer the driver.
 
-use crate::error::Result;
+use crate::buffers::Buf;
+use crate::error::{Error, Result};
 use crate::profile::PassTiming;
 use crate::snapshot::Snapshot;
 use crate::state::{Head, Health, Particle};
@@ -17,6 +18,17 @@ pub const REPORT_EVERY: f64 = 2.0;
 /// What an advance reports while it runs: simulated seconds covered so far of this advance,
 /// and steps taken since the start of the run.
 pub type Report<'a> = &'a mut (dyn FnMut(f64, u64) + Send);
+
+/// Buffers saved for a checkpoint: each with its bytes.
+pub type SavedBuffers = Vec<(Buf, Vec<u8>)>;
+
+/// The buffers a checkpoint holds: every one that carries state from one advance to the next,
+/// scratch included so that a resumed run repeats the uninterrupted one bit for bit. The
+/// parameters come from the scene; the pass ranges and the head levels are written before each
+/// use.
+pub fn checkpointed() -> impl Iterator<Item = Buf> {
+    (Buf::ALL.iter().copied()).filter(|b| !matches!(b, Buf::Params | Buf::Dispatch | Buf::Heads))
+}
 
 /// A simulation backend holding the particle state.
 pub trait Backend {
@@ -48,8 +60,33 @@ pub trait Backend {
     fn last_good(&mut self) -> Result<Snapshot>;
     /// Bytes read back from the device so far (0 on the CPU path).
     fn readback_bytes(&self) -> u64;
+    /// The bytes of every [`checkpointed`] buffer (a read-back on the GPU).
+    fn save_buffers(&mut self) -> Result<SavedBuffers>;
+    /// Writes buffers saved by `save_buffers` of the same scene back.
+    fn restore_buffers(&mut self, saved: &[(Buf, Vec<u8>)]) -> Result<()>;
     /// Times every pass of the steps from now on; returns how they are timed.
     fn start_profile(&mut self) -> String;
     /// Count and time of each pass since `start_profile` (empty without it).
     fn profile(&self) -> Vec<PassTiming>;
+}
+
+/// Checks that `saved` holds a buffer of `len(buf)` bytes for each checkpointed buffer.
+pub fn check_saved(saved: &[(Buf, Vec<u8>)], len: impl Fn(Buf) -> usize) -> Result<()> {
+    for buf in checkpointed() {
+        let Some((_, bytes)) = saved.iter().find(|(b, _)| *b == buf) else {
+            return Err(Error::Checkpoint(format!(
+                "it holds no `{}` buffer",
+                buf.name()
+            )));
+        };
+        if bytes.len() != len(buf) {
+            return Err(Error::Checkpoint(format!(
+                "its `{}` buffer holds {} bytes, the scene's {}",
+                buf.name(),
+                bytes.len(),
+                len(buf)
+            )));
+        }
+    }
+    Ok(())
 }

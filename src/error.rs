@@ -33,6 +33,12 @@ pub enum Error {
     /// The GPU reported an error (validation, device loss, mapping).
     #[error("GPU error: {0}")]
     Gpu(String),
+    /// A checkpoint could not be resumed from (another case, another version, damaged).
+    #[error("checkpoint: {0}")]
+    Checkpoint(String),
+    /// The run was interrupted (SIGINT, SIGTERM) after writing a checkpoint.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
 }
 
 impl Error {

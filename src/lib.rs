@@ -27,6 +27,7 @@ pub mod backend;
 #[doc(hidden)]
 pub mod buffers;
 pub mod case;
+pub mod checkpoint;
 pub mod consolidation;
 pub mod contour;
 #[doc(hidden)]
@@ -176,6 +177,19 @@ impl Simulation {
                 .advance(end - start, &mut |done, steps| report(start + done, steps))?;
             self.time = end;
         }
+        Ok(())
+    }
+
+    /// The state a resumed run needs: the simulated time and every checkpointed buffer (a
+    /// read-back on the GPU).
+    pub fn save(&mut self) -> Result<(f64, backend::SavedBuffers)> {
+        Ok((self.time, self.backend.save_buffers()?))
+    }
+
+    /// Takes up the state `save` gave, of a simulation of the same scene.
+    pub fn restore(&mut self, time: f64, saved: &[(buffers::Buf, Vec<u8>)]) -> Result<()> {
+        self.backend.restore_buffers(saved)?;
+        self.time = time;
         Ok(())
     }
 

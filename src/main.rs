@@ -4,6 +4,8 @@
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -54,6 +56,13 @@ enum Command {
         /// <case>_<field>.png); several fields separated by commas draw one picture each.
         #[arg(long, value_name = "FIELD[,FIELD...]", value_delimiter = ',')]
         render: Vec<String>,
+        /// Minutes of wall time between checkpoints (out/<case>/checkpoint.sph3, written at the
+        /// next output row); 0: none. SIGINT or SIGTERM also writes one and stops.
+        #[arg(long, value_name = "MINUTES", default_value_t = 10.0)]
+        checkpoint_every: f64,
+        /// Go on from the checkpoint in this run directory (the run's --out).
+        #[arg(long, value_name = "DIR", conflicts_with = "out")]
+        resume: Option<PathBuf>,
     },
     /// Validate a case file and print what it holds.
     Check {
@@ -98,11 +107,31 @@ fn main() -> ExitCode {
             quiet,
             profile,
             render,
+            checkpoint_every,
+            resume,
         } => load(&case, !quiet).and_then(|scene| {
             for w in scene.warnings() {
                 eprintln!("warning: {w}");
             }
-            let out_dir = out.unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
+            let out_dir = (resume.clone().or(out))
+                .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
+            if !(checkpoint_every.is_finite() && checkpoint_every >= 0.0) {
+                return Err(sph3::Error::Case {
+                    path: "--checkpoint-every".into(),
+                    field: "checkpoint_every".into(),
+                    message: format!("must be minutes of at least 0, got {checkpoint_every}"),
+                });
+            }
+            // The first signal stops at the next output row with a checkpoint; a second ends
+            // the process at once.
+            let interrupt = Arc::new(AtomicBool::new(false));
+            let flag = interrupt.clone();
+            let _ = ctrlc::set_handler(move || {
+                if flag.swap(true, Ordering::Relaxed) {
+                    std::process::exit(130);
+                }
+                eprintln!("stopping at the next output row, with a checkpoint (again: at once)");
+            });
             let opts = RunOptions {
                 backend: match backend {
                     None => BackendChoice::Auto,
@@ -115,6 +144,9 @@ fn main() -> ExitCode {
                 progress: !quiet,
                 profile,
                 render,
+                checkpoint_every: (checkpoint_every > 0.0).then_some(60.0 * checkpoint_every),
+                resume: resume.is_some(),
+                interrupt: Some(interrupt),
             };
             let s = run_case(scene, &opts)?;
             if s.particles_removed > 0 {

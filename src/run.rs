@@ -2,9 +2,14 @@
 //! progress on stderr, outputs in the run directory.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+use serde::{Deserialize, Serialize};
+
 use crate::case::{MAX_STEPS, Scene};
+use crate::checkpoint::{self, Checkpoint};
 use crate::error::{Error, Result};
 use crate::output::render;
 use crate::output::{ObservablesCsv, Summary, vtu, write_summary};
@@ -28,6 +33,13 @@ pub struct RunOptions {
     /// Draw a PNG coloured by each of these fields (`render::fields` lists a scene's) at every
     /// frame time, and the last as `<case>_<field>.png`.
     pub render: Vec<String>,
+    /// Seconds of wall time between checkpoints (written at the next output row after them);
+    /// none without it.
+    pub checkpoint_every: Option<f64>,
+    /// Go on from the checkpoint in `out_dir` instead of starting.
+    pub resume: bool,
+    /// Set (by a signal handler) to stop at the next output row with a checkpoint.
+    pub interrupt: Option<Arc<AtomicBool>>,
 }
 
 impl RunOptions {
@@ -41,6 +53,9 @@ impl RunOptions {
             progress: false,
             profile: false,
             render: Vec::new(),
+            checkpoint_every: None,
+            resume: false,
+            interrupt: None,
         }
     }
 }
@@ -77,6 +92,7 @@ pub const ENERGY_FLOOR: f64 = 1e-6;
 
 /// Checks the state on the device (16 bytes read) at every interval and remembers it as good,
 /// or says what went wrong, where and when.
+#[derive(Clone, Serialize, Deserialize)]
 struct Watch {
     /// Energy at the first check, the reference of the runaway test.
     e0: Option<f64>,
@@ -245,6 +261,87 @@ impl Failure {
     }
 }
 
+/// What a run keeps beside the simulation's buffers, for a resumed run to go on from.
+#[derive(Serialize, Deserialize)]
+struct RunState {
+    watch: Watch,
+    /// Frames written so far (time, file) and pictures drawn.
+    frames: Vec<(f64, String)>,
+    pictures: usize,
+    /// Rows of observables.csv written.
+    rows: usize,
+    /// Wall time spent so far, s.
+    wall_s: f64,
+}
+
+/// A run taken up from its directory's checkpoint.
+struct Resumed {
+    time: f64,
+    state: RunState,
+}
+
+impl Resumed {
+    /// Reads the checkpoint in `dir` and restores `sim` to it.
+    fn read(dir: &Path, sim: &mut Simulation) -> Result<Resumed> {
+        let path = checkpoint::path_in(dir);
+        let ck = checkpoint::read(&path, sim.scene())?;
+        let state: RunState = serde_json::from_value(ck.run)
+            .map_err(|e| Error::Checkpoint(format!("{}: its run state: {e}", path.display())))?;
+        sim.restore(ck.time, &ck.buffers)?;
+        Ok(Resumed {
+            time: ck.time,
+            state,
+        })
+    }
+}
+
+/// Writes the run's checkpoint into `dir`; its bytes.
+fn write_checkpoint(dir: &Path, sim: &mut Simulation, state: &RunState) -> Result<u64> {
+    let (time, buffers) = sim.save()?;
+    let bytes = buffers.iter().map(|(_, b)| b.len() as u64).sum();
+    let ck = Checkpoint {
+        time,
+        run: serde_json::to_value(state).expect("the run state serialises"),
+        buffers,
+    };
+    checkpoint::write(&checkpoint::path_in(dir), sim.scene(), &ck)?;
+    Ok(bytes)
+}
+
+/// The run's summary as it stands.
+fn summary_of(
+    sim: &mut Simulation,
+    name: &str,
+    wall_time: f64,
+    frames: usize,
+    watch: &Watch,
+    profile: Option<Vec<profile::PassTiming>>,
+    interrupted: bool,
+) -> Result<Summary> {
+    let steps = sim.steps()?;
+    let scene = sim.scene();
+    Ok(Summary {
+        case: name.to_string(),
+        particles: scene.moving_count(),
+        wall_particles: scene.wall_count,
+        steps,
+        sim_time_s: sim.time(),
+        wall_time_s: wall_time,
+        backend: sim.backend_kind().into(),
+        adapter: sim.adapter(),
+        materials: scene.material_counts(),
+        particle_steps_per_s: scene.moving_count() as f64 * steps as f64 / wall_time,
+        particle_spacing: scene.dx,
+        smoothing_length: scene.h,
+        frames,
+        readback_bytes: sim.readback_bytes(),
+        health_checks: watch.checks,
+        particles_removed: watch.removed as u64,
+        interrupted,
+        profile,
+    })
+}
+
 /// Runs `scene` and writes summary.json, observables.csv and (optionally) frames.
 pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
     let dir = &opts.out_dir;
@@ -298,21 +395,29 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
     let observers = sim.scene().observers.clone();
     let columns: Vec<String> = observers.iter().flat_map(|o| o.columns()).collect();
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut csv = ObservablesCsv::create(dir, &names)?;
+    let resumed = match opts.resume {
+        true => Some(Resumed::read(dir, &mut sim)?),
+        false => None,
+    };
+    let mut csv = match &resumed {
+        Some(r) => ObservablesCsv::resume(dir, r.state.rows)?,
+        None => ObservablesCsv::create(dir, &names)?,
+    };
     let observe_records = observers.iter().any(|o| o.needs_records());
-    let mut frames: Vec<(f64, String)> = Vec::new();
+    let mut frames: Vec<(f64, String)> =
+        (resumed.as_ref()).map_or(Vec::new(), |r| r.state.frames.clone());
     let frames_dir = dir.join("frames");
     if opts.frames || !fields.is_empty() {
         std::fs::create_dir_all(&frames_dir).map_err(|e| Error::io(&frames_dir, e))?;
     }
-    let mut pictures = 0usize;
+    let pictures = std::cell::Cell::new(resumed.as_ref().map_or(0, |r| r.state.pictures));
 
     // Particles are read back only for observers and frames; the checks read 16 bytes.
-    let mut record = |sim: &mut Simulation,
-                      csv: &mut ObservablesCsv,
-                      frames: &mut Vec<(f64, String)>,
-                      obs: bool,
-                      frame: bool|
+    let record = |sim: &mut Simulation,
+                  csv: &mut ObservablesCsv,
+                  frames: &mut Vec<(f64, String)>,
+                  obs: bool,
+                  frame: bool|
      -> Result<()> {
         let picture = frame && !fields.is_empty();
         let frame = frame && opts.frames;
@@ -332,12 +437,12 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         if picture {
             for &field in &fields {
                 let img = render::render(sim.scene(), &state, field, t, 800);
-                let file = frames_dir.join(format!("{name}_{field}_{pictures:04}.png"));
+                let file = frames_dir.join(format!("{name}_{field}_{:04}.png", pictures.get()));
                 render::write_png(&file, &img)?;
                 let last = dir.join(format!("{name}_{field}.png"));
                 std::fs::copy(&file, &last).map_err(|e| Error::io(&last, e))?;
             }
-            pictures += 1;
+            pictures.set(pictures.get() + 1);
         }
         if obs {
             let mut values = Vec::with_capacity(names.len());
@@ -355,7 +460,7 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         Ok(())
     };
 
-    if opts.frames {
+    if opts.frames && resumed.is_none() {
         let scene = sim.scene();
         let walls = Snapshot {
             particles: scene.particles[..scene.wall_count].to_vec(),
@@ -364,15 +469,32 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         vtu::write_vtu(&dir.join("walls.vtu"), &walls)?;
     }
     let clock = Instant::now();
-    let mut watch = Watch::new(sim.scene());
-    if let Err(what) = watch.check(&mut sim)? {
-        return Err(watch.fail(&mut sim, dir, what));
-    }
-    record(&mut sim, &mut csv, &mut frames, true, true)?;
+    let (mut watch, wall_before, from) = match resumed {
+        Some(r) => {
+            if opts.frames {
+                vtu::write_pvd(&dir.join(format!("{name}.pvd")), &frames)?;
+            }
+            if opts.progress {
+                eprintln!("  resumed at t = {} s (step {})", r.time, sim.steps()?);
+            }
+            (r.state.watch, r.state.wall_s, r.time)
+        }
+        None => {
+            let mut watch = Watch::new(sim.scene());
+            if let Err(what) = watch.check(&mut sim)? {
+                return Err(watch.fail(&mut sim, dir, what));
+            }
+            record(&mut sim, &mut csv, &mut frames, true, true)?;
+            (watch, 0.0, 0.0)
+        }
+    };
+    let wall = || wall_before + clock.elapsed().as_secs_f64();
+    let mut last_checkpoint = Instant::now();
     let mut last_report = Instant::now();
     let progress = |t: f64, steps: u64| {
-        let wall = clock.elapsed().as_secs_f64();
-        let eta = wall * (end - t) / t.max(1e-30);
+        let run_wall = clock.elapsed().as_secs_f64();
+        let eta = run_wall * (end - t) / (t - from).max(1e-30);
+        let wall = wall();
         eprintln!("  t = {t:.4} / {end} s  steps {steps}  wall {wall:.1} s  eta {eta:.0} s");
     };
     // Inside a long chunk the backend reports every few seconds; between chunks, this loop.
@@ -381,11 +503,12 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             progress(t, steps);
         }
     };
-    for (t, obs, frame) in events(
+    let all = events(
         end,
         sim.scene().run.output_interval,
         sim.scene().run.frame_interval,
-    ) {
+    );
+    for (t, obs, frame) in all.into_iter().filter(|e| e.0 > from) {
         match sim.advance_to_with(t, &mut report) {
             Err(Error::Unstable(what)) => {
                 return Err(watch.fail(&mut sim, dir, Failure::unstable(what)));
@@ -400,6 +523,36 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             return Err(watch.fail(&mut sim, dir, what));
         }
         record(&mut sim, &mut csv, &mut frames, obs, frame)?;
+        let interrupted = (opts.interrupt.as_ref()).is_some_and(|f| f.load(Ordering::Relaxed));
+        let due =
+            (opts.checkpoint_every).is_some_and(|s| last_checkpoint.elapsed().as_secs_f64() >= s);
+        if (due || interrupted) && t < end {
+            let state = RunState {
+                watch: watch.clone(),
+                frames: frames.clone(),
+                pictures: pictures.get(),
+                rows: csv.rows(),
+                wall_s: wall(),
+            };
+            let writing = Instant::now();
+            let bytes = write_checkpoint(dir, &mut sim, &state)?;
+            if opts.progress {
+                eprintln!(
+                    "  checkpoint at t = {t} s: {} in {:.2} s",
+                    crate::memory::human(bytes),
+                    writing.elapsed().as_secs_f64()
+                );
+            }
+            last_checkpoint = Instant::now();
+        }
+        if interrupted && t < end {
+            let summary = summary_of(&mut sim, &name, wall(), frames.len(), &watch, None, true)?;
+            write_summary(dir, &summary)?;
+            return Err(Error::Interrupted(format!(
+                "at t = {t} s; `sph3 run CASE --resume {}` goes on from there",
+                dir.display()
+            )));
+        }
         if opts.progress && (last_report.elapsed().as_secs_f64() > 2.0 || t >= end) {
             last_report = Instant::now();
             progress(t, sim.steps()?);
@@ -408,28 +561,16 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             }
         }
     }
-    let wall_time = clock.elapsed().as_secs_f64();
-    let steps = sim.steps()?;
-    let scene = sim.scene();
-    let summary = Summary {
-        case: name,
-        particles: scene.moving_count(),
-        wall_particles: scene.wall_count,
-        steps,
-        sim_time_s: sim.time(),
-        wall_time_s: wall_time,
-        backend: sim.backend_kind().into(),
-        adapter: sim.adapter(),
-        materials: scene.material_counts(),
-        particle_steps_per_s: scene.moving_count() as f64 * steps as f64 / wall_time,
-        particle_spacing: scene.dx,
-        smoothing_length: scene.h,
-        frames: frames.len(),
-        readback_bytes: sim.readback_bytes(),
-        health_checks: watch.checks,
-        particles_removed: watch.removed as u64,
-        profile: profile_source.as_ref().map(|_| sim.profile()),
-    };
+    let profile = profile_source.as_ref().map(|_| sim.profile());
+    let summary = summary_of(
+        &mut sim,
+        &name,
+        wall(),
+        frames.len(),
+        &watch,
+        profile,
+        false,
+    )?;
     if let (Some(source), Some(timings)) = (&profile_source, &summary.profile) {
         eprint!("{}", profile::table(timings, source));
         eprintln!(

@@ -21,8 +21,10 @@ pub mod surface;
 pub mod timestep;
 pub mod walls;
 
-use crate::backend::{Backend, REPORT_EVERY, Report, step_limit};
-use crate::buffers::Buffers;
+use crate::backend::{
+    Backend, REPORT_EVERY, Report, SavedBuffers, check_saved, checkpointed, step_limit,
+};
+use crate::buffers::{Buf, Buffers};
 use crate::case::Scene;
 use crate::error::{Error, Result};
 use crate::params::{params_for, sizes_for};
@@ -186,6 +188,21 @@ impl Backend for CpuBackend {
 
     fn readback_bytes(&self) -> u64 {
         0
+    }
+
+    fn save_buffers(&mut self) -> Result<SavedBuffers> {
+        let b = &self.state.buf;
+        Ok(checkpointed()
+            .map(|buf| (buf, b.bytes(buf).to_vec()))
+            .collect())
+    }
+
+    fn restore_buffers(&mut self, saved: &[(Buf, Vec<u8>)]) -> Result<()> {
+        check_saved(saved, |buf| self.state.buf.bytes(buf).len())?;
+        for (buf, bytes) in saved {
+            self.state.buf.bytes_mut(*buf).copy_from_slice(bytes);
+        }
+        Ok(())
     }
 
     fn start_profile(&mut self) -> String {

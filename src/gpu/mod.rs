@@ -12,7 +12,9 @@ use wgpu::util::DeviceExt;
 
 pub use context::{Adapter, GpuContext};
 
-use crate::backend::{Backend, REPORT_EVERY, Report, step_limit};
+use crate::backend::{
+    Backend, REPORT_EVERY, Report, SavedBuffers, check_saved, checkpointed, step_limit,
+};
 use crate::buffers::{Buf, Sizes};
 use crate::case::Scene;
 use crate::error::{Error, Result};
@@ -333,6 +335,24 @@ impl Backend for GpuBackend {
 
     fn last_good(&mut self) -> Result<Snapshot> {
         self.read_state(true)
+    }
+
+    fn save_buffers(&mut self) -> Result<SavedBuffers> {
+        (checkpointed())
+            .map(|buf| Ok((buf, self.read::<u8>(buf)?)))
+            .collect()
+    }
+
+    fn restore_buffers(&mut self, saved: &[(Buf, Vec<u8>)]) -> Result<()> {
+        check_saved(saved, |buf| self.buffers[&buf].size() as usize)?;
+        for (buf, bytes) in saved {
+            self.write(*buf, bytes);
+        }
+        self.ctx.wait()?;
+        self.ctx.check()?;
+        // Each advance writes the control block from the host's count of steps.
+        self.step = self.control()?.step;
+        Ok(())
     }
 
     fn readback_bytes(&self) -> u64 {

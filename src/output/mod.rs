@@ -40,6 +40,8 @@ pub struct Summary {
     pub health_checks: u64,
     /// Particles removed because they left the domain through an open side.
     pub particles_removed: u64,
+    /// The run stopped on SIGINT or SIGTERM at `sim_time_s`, after writing a checkpoint.
+    pub interrupted: bool,
     /// Per-pass counts and times, with `--profile`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub profile: Option<Vec<crate::profile::PassTiming>>,
@@ -56,6 +58,8 @@ pub fn write_summary(dir: &Path, s: &Summary) -> Result<()> {
 pub struct ObservablesCsv {
     path: PathBuf,
     out: std::io::BufWriter<std::fs::File>,
+    /// Rows written (the header not counted).
+    rows: usize,
 }
 
 impl ObservablesCsv {
@@ -67,6 +71,7 @@ impl ObservablesCsv {
         let mut csv = ObservablesCsv {
             out: std::io::BufWriter::new(file),
             path,
+            rows: 0,
         };
         let quote = |n: &str| {
             if n.contains([',', '"']) {
@@ -82,6 +87,36 @@ impl ObservablesCsv {
         Ok(csv)
     }
 
+    /// Reopens the file of a run resumed after `rows` rows: the header and those rows are
+    /// kept, any written after them (before the run was stopped) dropped.
+    pub fn resume(dir: &Path, rows: usize) -> Result<Self> {
+        let path = dir.join("observables.csv");
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        let kept: Vec<&str> = text.lines().take(rows + 1).collect();
+        if kept.len() != rows + 1 {
+            return Err(Error::Checkpoint(format!(
+                "{} holds {} rows, the checkpoint {rows}",
+                path.display(),
+                kept.len().saturating_sub(1)
+            )));
+        }
+        let mut body = kept.join("\n");
+        body.push('\n');
+        std::fs::write(&path, body).map_err(|e| Error::io(&path, e))?;
+        let file = (std::fs::OpenOptions::new().append(true).open(&path))
+            .map_err(|e| Error::io(&path, e))?;
+        Ok(ObservablesCsv {
+            out: std::io::BufWriter::new(file),
+            path,
+            rows,
+        })
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
     fn line(&mut self, s: &str) -> Result<()> {
         writeln!(self.out, "{s}").map_err(|e| Error::io(&self.path, e))
     }
@@ -93,6 +128,7 @@ impl ObservablesCsv {
             s.push_str(&format!(",{v:.6e}"));
         }
         self.line(&s)?;
+        self.rows += 1;
         self.out.flush().map_err(|e| Error::io(&self.path, e))
     }
 }
