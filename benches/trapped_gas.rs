@@ -5,7 +5,7 @@
 //! has first risen 0.02 dx against i_cr(S_g) = (1 - n)(G_s - 1) - n S_g, the time, and how far
 //! the gas rose meanwhile, on the CPU path.
 //!
-//! `cargo bench --bench trapped_gas` (about 12 minutes on 2 cores).
+//! `cargo bench --bench trapped_gas` (about 7 minutes on 2 cores).
 
 mod common;
 
