@@ -5,7 +5,8 @@
 //! has first risen 0.02 dx against i_cr(S_g) = (1 - n)(G_s - 1) - n S_g, the time, and how far
 //! the gas rose meanwhile, on the CPU path.
 //!
-//! `cargo bench --bench trapped_gas` (about 7 minutes on 2 cores).
+//! `cargo bench --bench trapped_gas [-- --ramp R[,R...]]` (about 7 minutes on 2 cores for the
+//! ramps of 1.2 and 2.4 s).
 
 mod common;
 
@@ -86,7 +87,21 @@ fn run(share: f64, s_g: f64, ramp: f64) {
 }
 
 fn main() {
-    for ramp in [1.2, 2.4] {
+    // `-- --ramp R[,R...]`: other ramp durations, s.
+    let args: Vec<String> = std::env::args().collect();
+    let ramps: Vec<f64> = match args.iter().position(|a| a == "--ramp") {
+        Some(k) => (args
+            .get(k + 1)
+            .expect("--ramp needs durations in s")
+            .split(','))
+        .map(|r| {
+            r.parse()
+                .expect("--ramp takes durations in s, comma-separated")
+        })
+        .collect(),
+        None => vec![1.2, 2.4],
+    };
+    for ramp in ramps {
         for (share, s_g) in [(0.0, 0.0), (0.131, 0.099), (0.262, 0.183)] {
             run(share, s_g, ramp);
         }
