@@ -354,27 +354,17 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
             message: format!("must be a positive number, got {end}"),
         });
     }
-    let override_error = |field: String, message: String| Error::Case {
-        path: "--end-time".into(),
-        field,
-        message,
-    };
     if opts.end_time.is_some() {
-        scene.steps_to(end).map_err(|(field, message)| {
-            override_error("end_time".into(), format!("{field} {message}"))
-        })?;
-        let run = &scene.run;
-        let outputs = end / run.output_interval.min(run.frame_interval);
-        if outputs > crate::case::OUTPUTS_MAX {
-            return Err(override_error(
-                "end_time".into(),
-                format!(
-                    "{end} s would write {outputs:.2e} rows or frames at the case's intervals, \
-                     past the limit of {:e}",
-                    crate::case::OUTPUTS_MAX
-                ),
-            ));
-        }
+        scene
+            .check_end(end)
+            .map_err(|(field, message)| Error::Case {
+                path: "--end-time".into(),
+                field: "end_time".into(),
+                message: match field.as_str() {
+                    "end_time" => message,
+                    _ => format!("{field} {message}"),
+                },
+            })?;
     }
     let fields = (opts.render.iter())
         .map(|name| render::field(&scene, name))
@@ -395,7 +385,7 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
     let observers = sim.scene().observers.clone();
     let columns: Vec<String> = observers.iter().flat_map(|o| o.columns()).collect();
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let resumed = match opts.resume {
+    let mut resumed = match opts.resume {
         true => Some(Resumed::read(dir, &mut sim)?),
         false => None,
     };
@@ -404,8 +394,10 @@ pub fn run_case(scene: Scene, opts: &RunOptions) -> Result<Summary> {
         None => ObservablesCsv::create(dir, &names)?,
     };
     let observe_records = observers.iter().any(|o| o.needs_records());
-    let mut frames: Vec<(f64, String)> =
-        (resumed.as_ref()).map_or(Vec::new(), |r| r.state.frames.clone());
+    let mut frames: Vec<(f64, String)> = match &mut resumed {
+        Some(r) => std::mem::take(&mut r.state.frames),
+        None => Vec::new(),
+    };
     let frames_dir = dir.join("frames");
     if opts.frames || !fields.is_empty() {
         std::fs::create_dir_all(&frames_dir).map_err(|e| Error::io(&frames_dir, e))?;

@@ -2,8 +2,8 @@
 //! steps to its end pass [`MAX_STEPS`]: a magnitude that collapses the step is refused with the
 //! field that sets it, not left to crawl.
 
-use super::checks::{Check, fail, number};
-use super::scene::{Scene, VISCOUS_DT};
+use super::checks::{Check, OUTPUTS_MAX, fail, number};
+use super::scene::Scene;
 use crate::state::SOIL;
 
 /// The most steps a run may take to its end: at a hundred million particle-steps a second, a
@@ -23,7 +23,8 @@ pub struct StartStep {
 
 impl Scene {
     /// The step of the scene at rest, as the step pass takes it: the least of cfl h / c0 over
-    /// its materials, 0.25 sqrt(h / |g|), the viscous limit and the capillary one.
+    /// its materials, 0.25 sqrt(h / |g|), the viscous limit and the capillary one (each 1e30 s
+    /// where it does not apply, so it never sets the step).
     pub fn start_step(&self) -> StartStep {
         let mut best = StartStep {
             dt: f64::INFINITY,
@@ -46,16 +47,14 @@ impl Scene {
                 format!("cfl h / c0 of {}, {what} {:.2} m/s", m.name, m.c0),
                 format!("materials.{}.{field}", m.name),
             );
-            if m.viscosity > 0.0 {
-                take(
-                    VISCOUS_DT * self.h * self.h * m.rho0 / m.viscosity,
-                    format!(
-                        "the viscous limit of {}, viscosity {:e} Pa s",
-                        m.name, m.viscosity
-                    ),
-                    format!("materials.{}.viscosity", m.name),
-                );
-            }
+            take(
+                self.viscous_dt(m),
+                format!(
+                    "the viscous limit of {}, viscosity {:e} Pa s",
+                    m.name, m.viscosity
+                ),
+                format!("materials.{}.viscosity", m.name),
+            );
         }
         let g = self.gravity[0].hypot(self.gravity[1]);
         if g > 0.0 {
@@ -65,14 +64,11 @@ impl Scene {
                 "gravity".into(),
             );
         }
-        let capillary = self.dt_limit();
-        if capillary < self.viscous_dt_limit() {
-            take(
-                capillary,
-                format!("the capillary limit, {:e} N/m", self.surface_tension),
-                "surface_tension".into(),
-            );
-        }
+        take(
+            self.capillary_dt_limit(),
+            format!("the capillary limit, {:e} N/m", self.surface_tension),
+            "surface_tension".into(),
+        );
         best
     }
 
@@ -94,5 +90,24 @@ impl Scene {
             );
         }
         Ok(steps)
+    }
+
+    /// [`Scene::steps_to`] for an end other than the case's, and its outputs at the case's
+    /// intervals within [`OUTPUTS_MAX`].
+    pub fn check_end(&self, end: f64) -> Check<()> {
+        self.steps_to(end)?;
+        let outputs = end / self.run.output_interval.min(self.run.frame_interval);
+        if outputs > OUTPUTS_MAX {
+            return fail(
+                "end_time",
+                format!(
+                    "{} s would write {} rows or frames at the case's intervals, past the limit \
+                     of {OUTPUTS_MAX:e}",
+                    number(end),
+                    number(outputs)
+                ),
+            );
+        }
+        Ok(())
     }
 }

@@ -37,7 +37,7 @@ pub(super) const VISCOSITY_MAX: f64 = 1e6;
 /// scaled units (Hysing's bubble: 24.5).
 pub(super) const TENSION_MAX: f64 = 1e3;
 /// Rows of observables.csv (and frames) a run may ask for.
-pub const OUTPUTS_MAX: f64 = 1e6;
+pub(super) const OUTPUTS_MAX: f64 = 1e6;
 
 /// `v` within `[lo, hi]` (`unit`), the bounds above.
 pub(super) fn within(field: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Check<f64> {

@@ -20,7 +20,6 @@ pub mod schema;
 mod walls;
 
 pub use budget::{MAX_STEPS, StartStep};
-pub use checks::OUTPUTS_MAX;
 pub use load::{SetUp, load_scene, load_scene_with, parse_scene, parse_scene_with};
 pub use scene::{Material, Observer, Quantity, RunControls, Scene, Seepage, SoilModel};
 pub use schema::{ConductivityLaw, InitialStress, KernelKind, Leaving, MaterialKind, Rect, Slip};

@@ -362,7 +362,7 @@ impl Observer {
 /// Laplacian viscosity, since the central pair force damps the velocity along a pair at up to
 /// twice its rate (a Taylor-Green cell at nu = 1 gained energy at 0.125 and decays at 0.0625:
 /// `tests/viscosity.rs`).
-pub(super) const VISCOUS_DT: f64 = 0.0625;
+const VISCOUS_DT: f64 = 0.0625;
 
 /// How close to a head schedule's breakpoint a time counts as past it, s: a sum of output
 /// intervals falls short of a breakpoint by rounding.
@@ -481,15 +481,20 @@ impl Scene {
     /// The step limits that are constants of the scene: the viscous one and the capillary
     /// 0.25 sqrt(rho h^3 / (2 pi sigma)) of the lighter fluid (VALIDATION.md section 6).
     pub fn dt_limit(&self) -> f64 {
-        let capillary = match (self.first_of(WATER), self.first_of(AIR)) {
+        self.viscous_dt_limit().min(self.capillary_dt_limit())
+    }
+
+    /// The capillary step limit 0.25 sqrt(rho h^3 / (2 pi sigma)) of the lighter fluid (1e30 s
+    /// without surface tension).
+    pub fn capillary_dt_limit(&self) -> f64 {
+        match (self.first_of(WATER), self.first_of(AIR)) {
             (Some(w), Some(a)) if self.surface_tension > 0.0 => {
                 let rho = w.rho0.min(a.rho0);
                 let h3 = self.h.powi(3);
                 0.25 * (rho * h3 / (2.0 * std::f64::consts::PI * self.surface_tension)).sqrt()
             }
             _ => 1e30,
-        };
-        self.viscous_dt_limit().min(capillary)
+        }
     }
 
     /// Whether any of the scene's fluids shifts its particles.
@@ -506,9 +511,17 @@ impl Scene {
     /// without a viscous one).
     pub fn viscous_dt_limit(&self) -> f64 {
         (self.materials.iter())
-            .filter(|m| m.viscosity > 0.0)
-            .map(|m| VISCOUS_DT * self.h * self.h * m.rho0 / m.viscosity)
+            .map(|m| self.viscous_dt(m))
             .fold(1e30, f64::min)
+    }
+
+    /// The viscous step limit `VISCOUS_DT` h^2 rho0 / mu of material `m` (1e30 s without
+    /// viscosity).
+    pub fn viscous_dt(&self, m: &Material) -> f64 {
+        match m.viscosity > 0.0 {
+            true => VISCOUS_DT * self.h * self.h * m.rho0 / m.viscosity,
+            false => 1e30,
+        }
     }
 
     /// The sides of the domain through which a leaving particle is removed (`Params::open_sides`):
